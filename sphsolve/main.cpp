@@ -2,12 +2,15 @@
 #include "common/analysis/metrics.hpp"
 #include "common/cli/cli.hpp"
 #include "common/core/error.hpp"
+#include "common/parallel/comm.hpp"
 #include "common/physics/run.hpp"
 #include "common/scene/scene.hpp"
 
 #include <CLI/CLI.hpp>
 
 int main(int argc, char** argv) {
+  sph::MpiSession mpi(argc, argv); // only under mpirun / srun (docs/mpi.md)
+  const sph::Comm comm = sph::Comm::world();
   CLI::App app{"sphsolve: SPH solver for hypervelocity impact on metals and foams"};
   std::string scene_path, particles, out = "run";
   std::vector<std::string> sets;
@@ -21,7 +24,9 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "no progress line");
   sph::add_common_options(app, "sphsolve", sets);
   if (int rc = sph::parse_cli(app, argc, argv); rc >= 0) return rc;
-  return sph::run_tool("sphsolve", [&] {
+  opt.comm = comm;
+  bool clean = false;
+  const int rc = sph::run_tool("sphsolve", [&] {
     sph::Scene scene = sph::load_scene(scene_path, sets);
     if (!opt.restart && particles.empty())
       throw sph::InputError("a particle file is required (or --restart)");
@@ -36,6 +41,10 @@ int main(int argc, char** argv) {
       };
     }
     sph::RunSummary s = sph::run_simulation(scene, opt);
+    clean = true;
     return s.interrupted ? 1 : 0;
   });
+  // An error on one rank leaves the others waiting in a collective call: end them all.
+  if (!clean && comm.distributed()) comm.abort(rc);
+  return rc;
 }

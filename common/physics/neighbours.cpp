@@ -92,7 +92,8 @@ std::vector<std::uint64_t> NeighbourGrid::cell_order(const double* x, const doub
 
 void NeighbourGrid::build(const double* x, const double* y, const double* z, std::uint64_t n,
                           double cutoff, const PeriodicBox& box, const double* origin,
-                          const std::uint8_t* skip) {
+                          const std::uint8_t* skip, const std::uint64_t* ids,
+                          std::uint64_t n_lists) {
   if (n > std::numeric_limits<std::uint32_t>::max())
     throw RuntimeFailure("more than 2^32 particles in one process");
   cutoff_ = cutoff;
@@ -106,8 +107,13 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
   order_.reserve(n);
   for (std::uint64_t i = 0; i < n; ++i)
     if (!(skip && skip[i])) order_.push_back(std::uint32_t(i));
-  std::stable_sort(order_.begin(), order_.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+  if (ids)
+    std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return keys[a] < keys[b] || (keys[a] == keys[b] && ids[a] < ids[b]);
+    });
+  else
+    std::stable_sort(order_.begin(), order_.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
   cell_keys_.clear();
   cell_start_.clear();
   const std::uint64_t m = order_.size();
@@ -175,6 +181,7 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
           }
       for (std::uint64_t s0 = cell_start_[cell]; s0 < cell_start_[cell + 1]; ++s0) {
         const std::uint32_t i = order_[s0];
+        if (i >= n_lists) continue;
         const double xi = x[i], yi = y[i], zi = z[i];
         const std::uint64_t at = B.size();
         for (int r = 0; r < nr; ++r)

@@ -28,10 +28,15 @@ public:
   /// (minimum image on periodic axes). Lists are ordered by cell, then by index.
   /// `origin` (optional, 3 values) fixes the cell lattice so that cells do not depend on which
   /// particles take part; `skip` (optional) leaves particles out: they get empty lists and
-  /// appear in no list.
+  /// appear in no list. With `ids`, particles of one cell are listed in id order (else in index
+  /// order), so a list's order does not depend on how the particles are laid out in memory: a
+  /// rank of a domain decomposition, holding its own particles and ghost copies in any order,
+  /// lists them as one process would. Only the first `n_lists` particles get lists (the rest,
+  /// ghosts, appear in lists only).
   void build(const double* x, const double* y, const double* z, std::uint64_t n, double cutoff,
              const PeriodicBox& box, const double* origin = nullptr,
-             const std::uint8_t* skip = nullptr);
+             const std::uint8_t* skip = nullptr, const std::uint64_t* ids = nullptr,
+             std::uint64_t n_lists = ~std::uint64_t(0));
 
   std::uint64_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   const std::uint64_t* offsets() const { return offsets_.data(); }

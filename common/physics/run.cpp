@@ -73,6 +73,20 @@ void truncate_csv(const std::string& path, std::int64_t step) {
 void write_output(Solver& s, const std::string& path) {
   ParticleStore& ps = s.particles();
   const std::uint64_t n = ps.size();
+  if (s.comm().distributed()) { // gathered onto rank 0, which writes
+    std::vector<double> keep[3];
+    const char* cols[3] = {col::p, col::cs, col::temperature};
+    for (int k = 0; k < 3; ++k)
+      keep[k].assign(ps.f64(cols[k]), ps.f64(cols[k]) + n);
+    s.refresh_output_fields();
+    ps.meta.time = s.time();
+    ps.meta.step = s.step_count();
+    ParticleStore all = s.gather();
+    for (int k = 0; k < 3; ++k)
+      std::copy(keep[k].begin(), keep[k].end(), ps.f64(cols[k]));
+    if (s.comm().rank() == 0) write_particles(path, all, kWrite);
+    return;
+  }
   std::vector<double> p(ps.f64(col::p), ps.f64(col::p) + n);
   std::vector<double> c(ps.f64(col::cs), ps.f64(col::cs) + n);
   std::vector<double> T(ps.f64(col::temperature), ps.f64(col::temperature) + n);
@@ -102,6 +116,8 @@ std::string snap_name(const std::string& dir, long long k) {
 
 RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  const Comm& comm = opt.comm;
+  const bool root = comm.rank() == 0;
   const std::string ckpt = opt.out_dir + "/checkpoint.h5";
   const std::string csv = opt.out_dir + "/diagnostics.csv";
 
@@ -115,6 +131,12 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
   } else {
     ps = read_particles(opt.particles);
     ps.meta.attrs.clear();
+  }
+  if (comm.distributed()) { // each rank starts with every size-th particle; the solver
+    std::vector<std::uint8_t> mine(ps.size()); // then moves each to the rank owning its region
+    for (std::uint64_t i = 0; i < ps.size(); ++i)
+      mine[i] = i % std::uint64_t(comm.size()) == std::uint64_t(comm.rank());
+    ps.keep(mine);
   }
   auto& A0 = ps.meta.attrs;
   long long snap_index = opt.restart ? (long long)A0["run.snapshot_index"] : 0;
@@ -133,17 +155,22 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
   const std::string resolved = ps.meta.scene_toml;
   // The solver checks the particles against the scene; only then is anything written, so bad
   // input leaves no run directory behind.
-  Solver solver(scene, std::move(ps));
-  make_dirs(opt.out_dir);
-  write_text_atomic(opt.out_dir + "/scene.resolved.toml", resolved);
-
-  if (opt.restart) {
-    truncate_csv(csv, solver.step_count());
-  } else {
-    write_text_atomic(csv, csv_header());
+  Solver solver(scene, std::move(ps), comm);
+  std::ofstream csvf;
+  if (root) {
+    make_dirs(opt.out_dir);
+    write_text_atomic(opt.out_dir + "/scene.resolved.toml", resolved);
+    if (opt.restart) {
+      truncate_csv(csv, solver.step_count());
+    } else {
+      write_text_atomic(csv, csv_header());
+    }
+    csvf.open(csv, std::ios::app);
+    if (!csvf) throw RuntimeFailure("cannot append to '" + csv + "'");
   }
-  std::ofstream csvf(csv, std::ios::app);
-  if (!csvf) throw RuntimeFailure("cannot append to '" + csv + "'");
+  auto log_row = [&](const Diagnostics& d) {
+    if (root) csvf << csv_row(d);
+  };
 
   auto old_int = std::signal(SIGINT, on_signal);
   auto old_term = std::signal(SIGTERM, on_signal);
@@ -158,6 +185,7 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
 
   // The log must be complete on disk before a checkpoint refers to it (a full disk shows here).
   auto flush_csv = [&]() {
+    if (!root) return;
     csvf.flush();
     if (!csvf)
       throw RuntimeFailure("cannot write '" + csv + "': " + std::strerror(errno ? errno : EIO));
@@ -173,13 +201,18 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
     for (std::size_t b = 0; b < retired.size(); ++b)
       if (retired[b]) A["run.retired." + solver.particles().meta.body_names[b]] = 1;
     flush_csv();
-    write_particles(ckpt, solver.particles(), kWrite | kCheckpoint);
+    if (comm.distributed()) {
+      ParticleStore all = solver.gather();
+      if (root) write_particles(ckpt, all, kWrite | kCheckpoint);
+    } else {
+      write_particles(ckpt, solver.particles(), kWrite | kCheckpoint);
+    }
     A.erase("solver.restart");
   };
 
   const double t_end = scene.run.end_time;
   const bool snaps = scene.run.snapshot_interval > 0;
-  Progress progress("sphsolve", t_end, opt.progress);
+  Progress progress("sphsolve", t_end, opt.progress && root);
   auto t0 = std::chrono::steady_clock::now();
   auto last_ckpt_wall = t0;
   const std::int64_t step0 = solver.step_count();
@@ -202,22 +235,32 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
       solver.step();
     } catch (const RuntimeFailure&) {
       try {
-        write_particles(opt.out_dir + "/failed_state.h5", solver.particles(), kWrite);
+        if (comm.distributed()) { // this rank's own particles; no collective call here
+          ParticleStore mine = solver.particles();
+          std::vector<std::uint8_t> own(mine.size(), 0);
+          std::fill(own.begin(), own.begin() + std::ptrdiff_t(solver.owned_count()), 1);
+          mine.keep(own);
+          write_particles(opt.out_dir + "/failed_state_rank" + std::to_string(comm.rank()) + ".h5",
+                          mine, kWrite);
+        } else {
+          write_particles(opt.out_dir + "/failed_state.h5", solver.particles(), kWrite);
+        }
       } catch (...) {
       }
-      csvf << csv_row(solver.diagnostics());
+      if (!comm.distributed()) log_row(solver.diagnostics());
       throw;
     }
-    psteps += double(solver.particles().size());
+    psteps += double(solver.global_count());
     if ((solver.step_count() % diag_every) == 0 || solver.time() >= t_end)
-      csvf << csv_row(solver.diagnostics());
+      log_row(solver.diagnostics());
     // Stages: retire bodies whose time has come.
     for (std::size_t b = 0; b < retired.size(); ++b) {
       const int bi = scene.body_index(solver.particles().meta.body_names[b]);
       if (retired[b] || bi < 0 || !scene.bodies[bi].retire_time) continue;
       if (solver.time() >= *scene.bodies[bi].retire_time) {
         ParticleStore gone = solver.retire_body(int(b));
-        write_particles(opt.out_dir + "/retired_" + scene.bodies[bi].name + ".h5", gone, kWrite);
+        if (root)
+          write_particles(opt.out_dir + "/retired_" + scene.bodies[bi].name + ".h5", gone, kWrite);
         retired[b] = 1;
       }
     }
@@ -225,10 +268,17 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
     if (stop && opt.stop_metric && solver.time() >= next_probe) {
       while (next_probe <= solver.time())
         next_probe += stop->every;
-      const double v = opt.stop_metric(solver.particles());
+      double v = 0;
+      if (comm.distributed()) { // measured on rank 0 from the gathered state
+        ParticleStore all = solver.gather();
+        if (root) v = opt.stop_metric(all);
+        comm.broadcast(&v, sizeof v);
+      } else {
+        v = opt.stop_metric(solver.particles());
+      }
       const bool calm = !std::isnan(last_probe) && std::isfinite(v) && v > 0 &&
                         std::fabs(v - last_probe) <= stop->tolerance * v;
-      if (opt.verbose)
+      if (opt.verbose && root)
         std::printf("sphsolve: t = %.4g us: %s of %s = %.6g mm%s\n", solver.time() * 1e6,
                     stop->metric.c_str(), stop->body.c_str(), v * 1e3,
                     calm ? " (settled: ending the run)" : "");
@@ -239,8 +289,14 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
       }
     }
     auto now = std::chrono::steady_clock::now();
-    const bool wall_due =
+    bool wall_due =
         std::chrono::duration<double>(now - last_ckpt_wall).count() >= scene.run.checkpoint_wall;
+    int signal_seen = g_signal.load();
+    if (comm.distributed()) { // every rank takes the same decision
+      double f[2] = {wall_due ? 1.0 : 0.0, double(signal_seen)};
+      comm.allreduce(f, 2, Comm::Op::max);
+      wall_due = f[0] != 0, signal_seen = int(f[1]);
+    }
     const bool sim_due = scene.run.checkpoint_interval > 0 && solver.time() >= next_ckpt;
     if (sim_due)
       while (next_ckpt <= solver.time())
@@ -249,18 +305,19 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
       write_checkpoint();
       last_ckpt_wall = now;
     }
-    if (g_signal.load()) {
+    if (signal_seen) {
       write_checkpoint();
       sum.interrupted = true;
-      std::fprintf(stderr, "\nsphsolve: signal %d: checkpoint written to %s at step %lld\n",
-                   g_signal.load(), ckpt.c_str(), (long long)solver.step_count());
+      if (root)
+        std::fprintf(stderr, "\nsphsolve: signal %d: checkpoint written to %s at step %lld\n",
+                     signal_seen, ckpt.c_str(), (long long)solver.step_count());
       break;
     }
     if (progress.active()) {
       char extra[160];
       std::snprintf(extra, sizeof extra, "dt %.3g ns (%s)  active %.0f%%", solver.last_dt() * 1e9,
                     solver.dt_limiter().c_str(),
-                    100.0 * double(solver.active_count()) / double(solver.particles().size()));
+                    100.0 * double(solver.active_count()) / double(solver.global_count()));
       progress.update(solver.step_count(), solver.time(), extra);
     }
   }
@@ -269,7 +326,7 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
   sum.wall_seconds = std::chrono::duration<double>(t1 - t0).count();
   sum.steps = solver.step_count() - step0;
   sum.time = solver.time();
-  sum.particles = solver.particles().size();
+  sum.particles = solver.global_count();
   sum.particle_steps_per_second = sum.wall_seconds > 0 ? psteps / sum.wall_seconds : 0;
   if (!sum.interrupted) {
     if (snaps) write_output(solver, snap_name(opt.out_dir, snap_index));
@@ -277,18 +334,31 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
     write_checkpoint();
   }
   progress.finish();
-  if (opt.verbose) {
-    Diagnostics d = solver.diagnostics();
+  Diagnostics d = solver.diagnostics();
+  const double pair_evals = comm.sum(double(solver.pair_evaluations()));
+  if (opt.verbose && root) {
     std::printf("sphsolve: %s at t = %.6g us after %lld steps (%lld this run) in %.1f s: "
                 "%.3g particle-steps/s, %llu particles, %.3g pair evaluations\n",
                 sum.interrupted ? "interrupted" : "finished", sum.time * 1e6,
                 (long long)solver.step_count(), (long long)sum.steps, sum.wall_seconds,
                 sum.particle_steps_per_second, (unsigned long long)sum.particles,
-                double(solver.pair_evaluations()));
+                pair_evals);
     std::printf("sphsolve: mass %.9g kg, momentum (%.6g, %.6g, %.6g) kg m/s, energy kin %.6g J "
                 "int %.6g J total %.9g J; removed %llu particles\n",
                 d.mass, d.px, d.py, d.pz, d.e_kin, d.e_int, d.e_total(),
                 (unsigned long long)d.removed_count);
+  }
+  if (comm.distributed()) { // the communication share (docs/mpi.md)
+    double c[4] = {comm.stats().seconds, comm.stats().seconds, double(comm.stats().bytes),
+                   double(comm.stats().messages)};
+    comm.allreduce(c, 1, Comm::Op::min);
+    comm.allreduce(c + 1, 1, Comm::Op::max);
+    comm.allreduce(c + 2, 2, Comm::Op::sum);
+    if (opt.verbose && root)
+      std::printf("sphsolve: %d ranks: communication %.3g-%.3g s per rank (%.1f-%.1f %% of the "
+                  "run), %.4g MB in %.0f messages\n",
+                  comm.size(), c[0], c[1], 100.0 * c[0] / sum.wall_seconds,
+                  100.0 * c[1] / sum.wall_seconds, c[2] / 1e6, c[3]);
   }
   return sum;
 }

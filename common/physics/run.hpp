@@ -2,6 +2,7 @@
 // restart, the diagnostics log, stages (retiring bodies) and the progress line.
 #pragma once
 #include "common/core/particles.hpp"
+#include "common/parallel/comm.hpp"
 #include "common/scene/scene.hpp"
 
 #include <functional>
@@ -18,6 +19,8 @@ struct RunOptions {
   bool verbose = true;   ///< summary lines on stdout
   /// Value of the run.stop metric on a state (set by the front end from common/analysis).
   std::function<double(const ParticleStore&)> stop_metric;
+  /// Ranks to run on (docs/mpi.md); rank 0 writes every file.
+  Comm comm;
 };
 
 struct RunSummary {

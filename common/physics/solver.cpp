@@ -10,6 +10,7 @@
 // into B = sum m_j v*_j.g_ij (force pass), C = sum m_j a_j.g_ij and D = sum m_j a_old_j.g_ij
 // (a second pass once all a_j are known).
 #include "common/physics/solver.hpp"
+#include "common/physics/solver_ptrs.hpp"
 
 #include "common/core/columns.hpp"
 #include "common/core/error.hpp"
@@ -53,22 +54,6 @@ template <class F> double det_sum(std::uint64_t n, F f) {
 }
 
 } // namespace
-
-struct Solver::Ptrs {
-  std::uint64_t n = 0;
-  const std::uint64_t* id = nullptr;
-  double *x, *y, *z, *vx, *vy, *vz, *m, *rho, *e, *h, *p, *cs, *T, *sp;
-  std::int32_t *body, *mat;
-  double *S[6] = {}, *dS[6] = {}, *Sp[6] = {}, *Sr[6] = {}, *R[6] = {};
-  double *eps_p = nullptr, *edot = nullptr, *dmg = nullptr, *cl = nullptr;
-  std::uint8_t* failed = nullptr;
-  double *ax, *ay, *az, *drho, *dh = nullptr, *h0 = nullptr, *Q, *Cc, *erate;
-  double *xr, *yr, *zr, *mumax;
-  std::uint8_t *disturbed, *active;
-  double *vpx, *vpy, *vpz, *rhop, *ep, *hp, *Pr;
-  double *aox, *aoy, *aoz, *B, *Dd;
-  double *xsx = nullptr, *xsy = nullptr, *xsz = nullptr, *wdp = nullptr;
-};
 
 // ---------------------------------------------------------------------------------------
 // Effects compiled per scene: the pair loops are instantiated for each combination.
@@ -332,8 +317,11 @@ int effect_bits(const Scene& sc, const PeriodicBox& box, bool pressure_only) {
 Solver::~Solver() = default;
 Solver::Solver(Solver&&) noexcept = default;
 
-Solver::Solver(const Scene& scene, ParticleStore particles)
-    : scene_(scene), ps_(std::move(particles)), p_(std::make_unique<Ptrs>()) {
+Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
+    : scene_(scene), ps_(std::move(particles)), comm_(std::move(comm)),
+      p_(std::make_unique<Ptrs>()) {
+  n_own_ = ps_.size();
+  next_id0_ = ps_.next_id();
   compatible_ = scene_.run.energy_update == "compatible";
   if (scene_.physics.velocity_gradient_correction)
     throw InputError("physics.velocity_gradient_correction = true: the Randles-Libersky "
@@ -346,7 +334,12 @@ Solver::Solver(const Scene& scene, ParticleStore particles)
   for (const char* c : {col::body, col::material})
     if (!ps_.has(c) || ps_.column(c).type != ColumnType::i32)
       throw InputError(std::string("particle file lacks the i32 column '") + c + "'");
-  if (ps_.size() == 0) throw InputError("particle file holds no particles");
+  n_global_ = comm_.sum(std::uint64_t(ps_.size()));
+  if (n_global_ == 0) throw InputError("particle file holds no particles");
+  if (comm_.distributed() && (scene_.run.periodic[0] || scene_.run.periodic[1] ||
+                              scene_.run.periodic[2]))
+    throw InputError("run.periodic: periodic axes are not supported on several MPI ranks yet; "
+                     "run this scene on one rank");
 
   // Materials of the file, resolved through the scene (which may override values).
   for (const auto& name : ps_.meta.material_names) {
@@ -433,10 +426,12 @@ Solver::Solver(const Scene& scene, ParticleStore particles)
     dt_ = A.at("solver.dt");
     skin_ = A.at("solver.skin");
     h_max_ = A.at("solver.h_max");
-    removed_count_ = std::uint64_t(A.at("solver.removed_count"));
-    removed_mass_ = A.at("solver.removed_mass");
-    removed_ekin_ = A.at("solver.removed_e_kin");
-    removed_eint_ = A.at("solver.removed_e_int");
+    if (comm_.rank() == 0) { // the run totals, counted once
+      removed_count_ = std::uint64_t(A.at("solver.removed_count"));
+      removed_mass_ = A.at("solver.removed_mass");
+      removed_ekin_ = A.at("solver.removed_e_kin");
+      removed_eint_ = A.at("solver.removed_e_int");
+    }
     for (int a = 0; a < 3; ++a) {
       dom_lo_[a] = A.at(std::string("solver.dom_lo") + char('x' + a));
       dom_hi_[a] = A.at(std::string("solver.dom_hi") + char('x' + a));
@@ -444,11 +439,17 @@ Solver::Solver(const Scene& scene, ParticleStore particles)
     dormant_.assign(ps_.meta.body_names.size(), 0);
     for (std::size_t b = 0; b < dormant_.size(); ++b)
       dormant_[b] = A.count("solver.dormant." + std::to_string(b)) ? 1 : 0;
-    skip_.assign(n, 0);
-    for (std::uint64_t i = 0; i < n; ++i)
+    const double cutoff = A.at("solver.cutoff");
+    if (comm_.distributed()) { // regions and ghosts at the positions of the last list build
+      distribute(true);
+      sort_owned(p_->xr, p_->yr, p_->zr, cutoff);
+      make_ghosts(cutoff);
+    }
+    skip_.assign(p_->nt, 0);
+    for (std::uint64_t i = 0; i < p_->nt; ++i)
       skip_[i] = dormant_[p_->body[i]];
-    grid_.build(p_->xr, p_->yr, p_->zr, n, A.at("solver.cutoff"), box_, dom_lo_.data(),
-                skip_.data());
+    grid_.build(p_->xr, p_->yr, p_->zr, p_->nt, cutoff, box_, dom_lo_.data(), skip_.data(), p_->id,
+                p_->n);
     initialised_ = true;
     A.erase("solver.restart");
   } else {
@@ -457,16 +458,22 @@ Solver::Solver(const Scene& scene, ParticleStore particles)
       for (std::uint64_t i = 0; i < n; ++i)
         if (v[a][i] == 0.0) v[a][i] = 0.0; // no negative zeros: quiet skipping stays exact
     const double* c[3] = {p_->x, p_->y, p_->z};
+    double lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
-      double lo = c[a][0], hi = c[a][0];
+      lo[a] = std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
       for (std::uint64_t i = 0; i < n; ++i)
-        lo = std::min(lo, c[a][i]), hi = std::max(hi, c[a][i]);
-      dom_lo_[a] = lo - scene_.run.domain_margin;
-      dom_hi_[a] = hi + scene_.run.domain_margin;
+        lo[a] = std::min(lo[a], c[a][i]), hi[a] = std::max(hi[a], c[a][i]);
+    }
+    comm_.allreduce(lo, 3, Comm::Op::min);
+    comm_.allreduce(hi, 3, Comm::Op::max);
+    for (int a = 0; a < 3; ++a) {
+      dom_lo_[a] = lo[a] - scene_.run.domain_margin;
+      dom_hi_[a] = hi[a] + scene_.run.domain_margin;
     }
     h_max_ = 0;
     for (std::uint64_t i = 0; i < n; ++i)
       h_max_ = std::max(h_max_, p_->h[i]);
+    h_max_ = comm_.max(h_max_);
     skin_ = 0.3 * h_max_;
   }
 }
@@ -552,7 +559,8 @@ void Solver::setup_columns() {
 
 void Solver::bind() {
   Ptrs& P = *p_;
-  P.n = ps_.size();
+  P.n = n_own_;
+  P.nt = ps_.size();
   P.id = ps_.u64(col::id);
   P.x = ps_.f64(col::x), P.y = ps_.f64(col::y), P.z = ps_.f64(col::z);
   P.vx = ps_.f64(col::vx), P.vy = ps_.f64(col::vy), P.vz = ps_.f64(col::vz);
@@ -620,10 +628,12 @@ void Solver::remove_outside() {
   if (gone == 0) return;
   removed_count_ += gone;
   ps_.keep(keep);
+  n_own_ = ps_.size();
   bind();
 }
 
 void Solver::rebuild() {
+  drop_ghosts();
   Ptrs& P = *p_;
   // Wrap periodic coordinates into the box.
   double* c[3] = {P.x, P.y, P.z};
@@ -640,23 +650,30 @@ void Solver::rebuild() {
       }
     }
   remove_outside();
-  if (ps_.size() == 0) throw RuntimeFailure("every particle has left the domain");
+  n_global_ = comm_.sum(std::uint64_t(p_->n));
+  if (n_global_ == 0) throw RuntimeFailure("every particle has left the domain");
   double hmax = 0;
   for (std::uint64_t i = 0; i < p_->n; ++i)
     hmax = std::max(hmax, p_->h[i]);
+  hmax = comm_.max(hmax);
   if (scene_.physics.variable_h) hmax *= 1.1; // room for h to grow before the next rebuild
   h_max_ = hmax;
   const double cutoff = 2.0 * h_max_ + skin_;
-  auto perm =
-      NeighbourGrid::cell_order(p_->x, p_->y, p_->z, p_->id, p_->n, cutoff, box_, dom_lo_.data());
-  ps_.permute(perm);
-  bind();
+  if (comm_.distributed()) distribute(false);
+  sort_owned(p_->x, p_->y, p_->z, cutoff);
   std::memcpy(p_->xr, p_->x, p_->n * sizeof(double));
   std::memcpy(p_->yr, p_->y, p_->n * sizeof(double));
   std::memcpy(p_->zr, p_->z, p_->n * sizeof(double));
   update_dormancy();
-  grid_.build(p_->x, p_->y, p_->z, p_->n, cutoff, box_, dom_lo_.data(),
-              skip_.empty() ? nullptr : skip_.data());
+  if (comm_.distributed()) make_ghosts(cutoff);
+  grid_.build(p_->x, p_->y, p_->z, p_->nt, cutoff, box_, dom_lo_.data(),
+              skip_.empty() ? nullptr : skip_.data(), p_->id, p_->n);
+}
+
+void Solver::sort_owned(const double* x, const double* y, const double* z, double cutoff) {
+  auto perm = NeighbourGrid::cell_order(x, y, z, p_->id, p_->n, cutoff, box_, dom_lo_.data());
+  ps_.permute(perm);
+  bind();
 }
 
 bool Solver::needs_rebuild() const {
@@ -669,7 +686,7 @@ bool Solver::needs_rebuild() const {
     if (dx * dx + dy * dy + dz * dz > lim) need = true;
     if (P.hp[i] > h_max_) need = true;
   }
-  return need;
+  return comm_.any(need);
 }
 
 [[noreturn]] void Solver::fail_particle(std::uint64_t i, const std::string& what) {
@@ -747,6 +764,7 @@ void Solver::force_pass() {
   // Which particles must be evaluated: disturbed ones and those with a disturbed neighbour
   // or a neighbour in other motion. The rest have exactly zero rates (see docs/solver.md).
   const bool skip = scene_.run.quiet_skipping && initialised_;
+  refresh_ghosts(1);
   const std::uint64_t* off = grid_.offsets();
   const std::uint32_t* idx = grid_.indices();
   std::uint64_t nact = 0;
@@ -766,8 +784,9 @@ void Solver::force_pass() {
     P.active[i] = a;
     nact += a;
   }
-  n_active_ = nact;
+  n_active_ = comm_.sum(nact);
   prepare();
+  refresh_ghosts(2);
 
   PairConsts K{};
   const auto& av = scene_.physics.viscosity;
@@ -790,7 +809,10 @@ void Solver::force_pass() {
     std::memcpy(P.aoz, P.az, P.n * sizeof(double));
   }
   pair_evals_ += ftab[fx](P, K, grid_, mats_);
-  if (compatible_) etab[fx](P, K, grid_);
+  if (compatible_) {
+    refresh_ghosts(3);
+    etab[fx](P, K, grid_);
+  }
   check_finite_rates();
 }
 
@@ -826,15 +848,18 @@ void Solver::compute_dt() {
   const double alpha = scene_.physics.viscosity_on ? av.alpha : 0.0;
   const double beta = scene_.physics.viscosity_on ? av.beta : 0.0;
   const bool str = scene_.physics.strength;
+  // Ties go to the smallest id, so the limiter does not depend on the particles' layout.
   struct Best {
     double dt;
     std::int64_t i;
     int why;
+    std::uint64_t id;
   };
-  Best best{std::numeric_limits<double>::infinity(), -1, 0};
+  constexpr std::uint64_t kNoId = ~std::uint64_t(0);
+  Best best{std::numeric_limits<double>::infinity(), -1, 0, kNoId};
 #pragma omp parallel
   {
-    Best mine{std::numeric_limits<double>::infinity(), -1, 0};
+    Best mine{std::numeric_limits<double>::infinity(), -1, 0, kNoId};
 #pragma omp for schedule(static) nowait
     for (std::uint64_t i = 0; i < P.n; ++i) {
       const double c = str ? P.cl[i] : P.cs[i];
@@ -847,20 +872,33 @@ void Solver::compute_dt() {
         const double da = 0.25 * std::sqrt(P.h[i] / a);
         if (da < d) d = da, why = 1;
       }
-      if (d < mine.dt || (d == mine.dt && std::int64_t(i) < mine.i))
-        mine = {d, std::int64_t(i), why};
+      if (d < mine.dt || (d == mine.dt && P.id[i] < mine.id)) mine = {d, std::int64_t(i), why, P.id[i]};
     }
 #pragma omp critical(sph_dt)
-    if (mine.dt < best.dt || (mine.dt == best.dt && mine.i < best.i)) best = mine;
+    if (mine.dt < best.dt || (mine.dt == best.dt && mine.id < best.id)) best = mine;
   }
   dt_ = best.dt;
-  limiter_ = best.why == 0 ? "cfl" : "acceleration";
-  if (best.i >= 0) limiter_ += " #" + std::to_string(P.id[best.i]);
-  if (!(dt_ >= scene_.run.dt_floor)) {
+  int why = best.why;
+  std::uint64_t lim_id = best.id;
+  if (comm_.distributed()) {
+    dt_ = comm_.min(best.dt);
+    double c[2] = {best.dt == dt_ ? double(best.id) : 1e300, 0.0};
+    comm_.allreduce(c, 1, Comm::Op::min);
+    lim_id = c[0] < 1e300 ? std::uint64_t(c[0]) : kNoId;
+    c[1] = best.i >= 0 && best.id == lim_id ? double(best.why) : 0.0;
+    comm_.allreduce(c + 1, 1, Comm::Op::max);
+    why = int(c[1]);
+  }
+  limiter_ = why == 0 ? "cfl" : "acceleration";
+  if (lim_id != kNoId) limiter_ += " #" + std::to_string(lim_id);
+  if (!(dt_ >= scene_.run.dt_floor)) { // every rank stops; the one holding the particle names it
     std::ostringstream o;
     o << "time step " << dt_ << " s fell below run.dt_floor = " << scene_.run.dt_floor
-      << " s (limited by " << (best.why ? "acceleration" : "CFL") << ")";
-    fail_particle(std::uint64_t(std::max<std::int64_t>(best.i, 0)), o.str());
+      << " s (limited by " << (why ? "acceleration" : "CFL") << ")";
+    if (best.i >= 0 && (best.id == lim_id || !comm_.distributed()))
+      fail_particle(std::uint64_t(best.i), o.str());
+    throw RuntimeFailure(o.str() + " at particle id " + std::to_string(lim_id) +
+                         " on another rank");
   }
 }
 
@@ -970,6 +1008,7 @@ void Solver::step() {
         if (Q.disturbed[i] || Q.vx[i] != v0[b][0] || Q.vy[i] != v0[b][1] || Q.vz[i] != v0[b][2])
           dormant_[b] = 0;
       }
+      agree_bodies(comm_, dormant_, v0, seen);
       // Rebuild at once (positions have not moved, so the order and lists are unchanged)
       // to leave the dormant bodies out and wake those within reach of another body.
       if (dormant_bodies() > 0) rebuild();
@@ -1049,7 +1088,7 @@ Diagnostics Solver::diagnostics() const {
   d.time = time_;
   d.dt = dt_;
   d.dt_limiter = limiter_;
-  d.n = P.n;
+  d.n = n_global_;
   d.n_active = n_active_;
   d.mass = det_sum(P.n, [&](std::uint64_t i) { return P.m[i]; });
   d.px = det_sum(P.n, [&](std::uint64_t i) { return P.m[i] * P.vx[i]; });
@@ -1067,6 +1106,16 @@ Diagnostics Solver::diagnostics() const {
 #pragma omp parallel for schedule(static) reduction(max : v2max)
   for (std::uint64_t i = 0; i < P.n; ++i)
     v2max = std::max(v2max, P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i] + P.vz[i] * P.vz[i]);
+  if (comm_.distributed()) { // sums of per-rank sums: equal to one rank's within round-off
+    double v[10] = {d.mass,         d.px,           d.py,          d.pz,
+                    d.e_kin,        d.e_int,        d.removed_mass, d.removed_e_kin,
+                    d.removed_e_int, double(removed_count_)};
+    comm_.allreduce(v, 10, Comm::Op::sum);
+    d.mass = v[0], d.px = v[1], d.py = v[2], d.pz = v[3], d.e_kin = v[4], d.e_int = v[5];
+    d.removed_mass = v[6], d.removed_e_kin = v[7], d.removed_e_int = v[8];
+    d.removed_count = std::uint64_t(v[9]);
+    v2max = comm_.max(v2max);
+  }
   d.v_max = std::sqrt(v2max);
   return d;
 }
@@ -1095,10 +1144,12 @@ void Solver::store_restart_attrs() {
   A["solver.skin"] = skin_;
   A["solver.h_max"] = h_max_;
   A["solver.cutoff"] = grid_.cutoff();
-  A["solver.removed_count"] = double(removed_count_);
-  A["solver.removed_mass"] = removed_mass_;
-  A["solver.removed_e_kin"] = removed_ekin_;
-  A["solver.removed_e_int"] = removed_eint_;
+  double rm[4] = {double(removed_count_), removed_mass_, removed_ekin_, removed_eint_};
+  comm_.allreduce(rm, 4, Comm::Op::sum);
+  A["solver.removed_count"] = rm[0];
+  A["solver.removed_mass"] = rm[1];
+  A["solver.removed_e_kin"] = rm[2];
+  A["solver.removed_e_int"] = rm[3];
   for (auto it = A.begin(); it != A.end();)
     it = it->first.rfind("solver.dormant.", 0) == 0 ? A.erase(it) : std::next(it);
   for (std::size_t b = 0; b < dormant_.size(); ++b)
@@ -1135,10 +1186,25 @@ void Solver::update_dormancy() {
     B[0] = std::min(B[0], P.x[i]), B[1] = std::min(B[1], P.y[i]), B[2] = std::min(B[2], P.z[i]);
     B[3] = std::max(B[3], P.x[i]), B[4] = std::max(B[4], P.y[i]), B[5] = std::max(B[5], P.z[i]);
   }
+  if (comm_.distributed()) { // boxes over all ranks: min of lo and of -hi
+    std::vector<double> bb(6 * nb);
+    for (std::size_t b = 0; b < nb; ++b)
+      for (int k = 0; k < 6; ++k)
+        bb[6 * b + k] = k < 3 ? box[b][k] : -box[b][k];
+    comm_.allreduce(bb.data(), int(bb.size()), Comm::Op::min);
+    for (std::size_t b = 0; b < nb; ++b)
+      for (int k = 0; k < 6; ++k)
+        box[b][k] = k < 3 ? bb[6 * b + k] : -bb[6 * b + k];
+  }
   // A dormant body's velocity (all its particles share it).
   std::vector<std::array<double, 3>> v0(nb);
+  std::vector<std::uint8_t> seen(nb, 0);
   for (std::uint64_t i = 0; i < P.n; ++i)
-    v0[P.body[i]] = {P.vx[i], P.vy[i], P.vz[i]};
+    v0[P.body[i]] = {P.vx[i], P.vy[i], P.vz[i]}, seen[P.body[i]] = 1;
+  {
+    std::vector<std::uint8_t> keep = dormant_;
+    agree_bodies(comm_, keep, v0, seen); // v0 from a rank that holds the body
+  }
   std::vector<std::uint8_t> wake(nb, 0);
   for (std::uint64_t i = 0; i < P.n; ++i) {
     const int bi = P.body[i];
@@ -1151,6 +1217,12 @@ void Solver::update_dormancy() {
           P.y[i] < B[4] + reach && P.z[i] > B[2] - reach && P.z[i] < B[5] + reach)
         wake[b] = 1;
     }
+  }
+  if (comm_.distributed()) {
+    std::vector<std::uint64_t> w(wake.begin(), wake.end());
+    comm_.allreduce(w.data(), int(nb), Comm::Op::max);
+    for (std::size_t b = 0; b < nb; ++b)
+      wake[b] = std::uint8_t(w[b]);
   }
   for (std::size_t b = 0; b < nb; ++b)
     if (wake[b]) dormant_[b] = 0;
@@ -1166,6 +1238,7 @@ void Solver::update_dormancy() {
 }
 
 ParticleStore Solver::retire_body(int b) {
+  drop_ghosts();
   std::vector<std::uint8_t> mine(p_->n), rest(p_->n);
   for (std::uint64_t i = 0; i < p_->n; ++i) {
     mine[i] = p_->body[i] == b;
@@ -1174,8 +1247,11 @@ ParticleStore Solver::retire_body(int b) {
   ParticleStore out = ps_;
   out.keep(mine);
   ps_.keep(rest);
+  n_own_ = ps_.size();
   bind();
-  if (ps_.size() == 0) throw RuntimeFailure("retiring the last body leaves no particles");
+  if (comm_.sum(std::uint64_t(ps_.size())) == 0)
+    throw RuntimeFailure("retiring the last body leaves no particles");
+  if (comm_.distributed()) out = gather(&out);
   rebuild();
   return out;
 }

@@ -7,8 +7,10 @@
 #include "common/physics/failure.hpp"
 #include "common/physics/neighbours.hpp"
 #include "common/physics/strength.hpp"
+#include "common/parallel/comm.hpp"
 #include "common/scene/scene.hpp"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -41,7 +43,10 @@ class Solver {
 public:
   /// Sets the run up from a scene and the particle file's contents. Throws InputError when
   /// the particles do not fit the scene (unknown material, missing columns, bad values).
-  Solver(const Scene& scene, ParticleStore particles);
+  /// On a communicator of several ranks each rank passes its share of the particles (any
+  /// share: the first list rebuild moves every particle to the rank that owns its region) and
+  /// every call below except the accessors is collective (docs/mpi.md).
+  Solver(const Scene& scene, ParticleStore particles, Comm comm = Comm());
 
   /// Advances one time step.
   void step();
@@ -57,7 +62,8 @@ public:
   /// Diagnostics of the current state (order-independent of the thread count).
   Diagnostics diagnostics() const;
 
-  /// The state, with pressure and sound speed refreshed for output.
+  /// The state, with pressure and sound speed refreshed for output. On several ranks: this
+  /// rank's particles, rows [0, owned_count()), followed by ghost copies of its neighbours'.
   ParticleStore& particles() { return ps_; }
   const ParticleStore& particles() const { return ps_; }
   /// Recomputes p, c and T at the current (rho, e) so snapshots show the end-of-step state.
@@ -65,8 +71,19 @@ public:
 
   /// Stores the run scalars a restart needs into particles().meta.attrs.
   void store_restart_attrs();
-  /// Removes the particles of `body` and returns them (stages: retire a body).
+  /// Removes the particles of `body` and returns them (stages: retire a body). On several
+  /// ranks rank 0 gets all of them (as gather()), the others an empty set.
   ParticleStore retire_body(int body);
+
+  const Comm& comm() const { return comm_; }
+  /// Particles this rank owns (all of them on one rank).
+  std::uint64_t owned_count() const { return n_own_; }
+  /// Particles on all ranks (as of the last list rebuild or removal).
+  std::uint64_t global_count() const { return n_global_; }
+  /// Collective: the persisted columns (kWrite or kCheckpoint) of every rank's rows of `local`
+  /// (this solver's own particles when null) on rank 0, in the row order one process would
+  /// have, with this solver's metadata; an empty store on the other ranks.
+  ParticleStore gather(const ParticleStore* local = nullptr) const;
 
   const NeighbourGrid& grid() const { return grid_; }
   const Scene& scene() const { return scene_; }
@@ -111,6 +128,26 @@ private:
   std::vector<std::uint8_t> skip_;
   void update_dormancy();
 
+  // Domain decomposition (distributed.cpp). Regions are boxes from recursive coordinate
+  // bisection; ghosts are copies of other ranks' particles within the list cutoff of this
+  // rank's region, appended after the owned rows and refreshed field by field each step.
+  struct Region {
+    std::array<double, 3> lo, hi;
+  };
+  Comm comm_;
+  std::uint64_t n_own_ = 0, n_global_ = 0, next_id0_ = 0;
+  std::vector<Region> regions_;
+  std::vector<std::vector<std::uint32_t>> ghost_send_; // per rank: owned rows sent as ghosts
+  std::vector<std::uint64_t> ghost_from_;               // per rank: first ghost row (+ end)
+  int owner_of(double x, double y, double z) const;
+  void drop_ghosts();
+  void decompose();
+  bool migrate(bool by_reference_positions);
+  void distribute(bool by_reference_positions);
+  void make_ghosts(double cutoff);
+  void refresh_ghosts(int round);
+  void sort_owned(const double* x, const double* y, const double* z, double cutoff);
+
 public:
   /// Number of bodies currently dormant (for tests and the progress line).
   int dormant_bodies() const;
@@ -129,4 +166,11 @@ public:
 /// Builds MaterialParams for a material and the scene's physics switches.
 MaterialParams make_material_params(const Material& m, const PhysicsSpec& ph);
 
+} // namespace sph
+
+namespace sph {
+/// Collective: per body, `dormant` becomes the AND over the ranks (false where ranks holding the
+/// body saw different velocities); `v0` and `seen` become those of the first rank holding it.
+void agree_bodies(const Comm& comm, std::vector<std::uint8_t>& dormant,
+                  std::vector<std::array<double, 3>>& v0, std::vector<std::uint8_t>& seen);
 } // namespace sph

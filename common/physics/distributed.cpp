@@ -1,0 +1,400 @@
+// Domain decomposition of the solver over MPI ranks (docs/mpi.md).
+//
+// Each rank owns the particles inside its region, a box of a recursive coordinate bisection
+// of the particles weighted by their cost, and holds ghost copies of the other ranks'
+// particles that lie within the list cutoff of its region. Regions, ownership (migration) and
+// ghost sets change only at a neighbour-list rebuild; between rebuilds the ghosts' fields are
+// refreshed in three rounds per step (state before the pass, pair-term fields after the
+// equation of state, accelerations for the compatible energy sums).
+//
+// Why the result equals one rank's bit for bit: every rate of a particle is a sum over its
+// neighbour list, and the list order depends only on cell and particle id (NeighbourGrid::build
+// with ids), never on where a particle sits in memory; ghosts carry exact copies of their
+// owner's values; the global decisions (time step, rebuild, dormancy, wake-up) are minima,
+// maxima or logical ors, which are exact. Only the diagnostics' sums of per-rank sums differ
+// from one rank's, within round-off.
+#include "common/core/columns.hpp"
+#include "common/core/error.hpp"
+#include "common/physics/solver.hpp"
+#include "common/physics/solver_ptrs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numeric>
+
+namespace sph {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::size_t elem_size(ColumnType t) {
+  switch (t) {
+  case ColumnType::f64:
+  case ColumnType::u64:
+    return 8;
+  case ColumnType::i32:
+    return 4;
+  case ColumnType::u8:
+    return 1;
+  }
+  return 8;
+}
+
+char* column_bytes(ParticleStore::Column& c) {
+  return std::visit([](auto& v) { return reinterpret_cast<char*>(v.data()); }, c.data);
+}
+const char* column_bytes(const ParticleStore::Column& c) {
+  return std::visit([](const auto& v) { return reinterpret_cast<const char*>(v.data()); }, c.data);
+}
+
+/// Appends rows `rows` of the chosen columns to `out`, column by column.
+void pack_rows(const ParticleStore& ps, const std::vector<std::size_t>& cols,
+               const std::uint32_t* rows, std::size_t nrows, std::vector<char>& out) {
+  std::size_t bytes = 0;
+  for (std::size_t c : cols)
+    bytes += elem_size(ps.columns()[c].type) * nrows;
+  std::size_t at = out.size();
+  out.resize(at + bytes);
+  for (std::size_t c : cols) {
+    const auto& col = ps.columns()[c];
+    const std::size_t es = elem_size(col.type);
+    const char* src = column_bytes(col);
+    for (std::size_t k = 0; k < nrows; ++k, at += es)
+      std::memcpy(out.data() + at, src + std::size_t(rows[k]) * es, es);
+  }
+}
+
+/// Appends the rows of a buffer made by pack_rows (same columns) to `ps`, ids kept.
+void unpack_rows(ParticleStore& ps, const std::vector<std::size_t>& cols, const char* buf,
+                 std::size_t bytes) {
+  std::size_t row_bytes = 0;
+  for (std::size_t c : cols)
+    row_bytes += elem_size(ps.columns()[c].type);
+  if (row_bytes == 0 || bytes == 0) return;
+  if (bytes % row_bytes != 0) throw RuntimeFailure("internal: ragged particle message");
+  const std::size_t k = bytes / row_bytes;
+  const std::uint64_t n0 = ps.size(), next = ps.next_id();
+  ps.resize(n0 + k);
+  ps.set_next_id(next);
+  std::size_t at = 0;
+  for (std::size_t c : cols) {
+    auto& col = ps.columns()[c];
+    const std::size_t es = elem_size(col.type);
+    std::memcpy(column_bytes(col) + n0 * es, buf + at, k * es);
+    at += k * es;
+  }
+}
+
+std::vector<std::size_t> all_columns(const ParticleStore& ps) {
+  std::vector<std::size_t> c(ps.columns().size());
+  std::iota(c.begin(), c.end(), 0);
+  return c;
+}
+
+double box_dist2(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double x,
+                 double y, double z) {
+  const double p[3] = {x, y, z};
+  double d2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double d = std::max({0.0, lo[a] - p[a], p[a] - hi[a]});
+    d2 += d * d;
+  }
+  return d2;
+}
+
+} // namespace
+
+void agree_bodies(const Comm& comm, std::vector<std::uint8_t>& dormant,
+                  std::vector<std::array<double, 3>>& v0, std::vector<std::uint8_t>& seen) {
+  if (!comm.distributed()) return;
+  const std::size_t nb = dormant.size();
+  std::vector<char> mine(nb * (2 + 3 * sizeof(double)));
+  char* w = mine.data();
+  for (std::size_t b = 0; b < nb; ++b) {
+    *w++ = char(dormant[b]);
+    *w++ = char(seen[b]);
+    std::memcpy(w, v0[b].data(), 3 * sizeof(double));
+    w += 3 * sizeof(double);
+  }
+  auto all = comm.allgather(mine);
+  std::vector<std::uint8_t> d(nb, 1), s(nb, 0);
+  std::vector<std::array<double, 3>> v(nb);
+  for (const auto& buf : all) {
+    const char* r = buf.data();
+    for (std::size_t b = 0; b < nb; ++b) {
+      const bool db = r[0] != 0, sb = r[1] != 0;
+      std::array<double, 3> vb;
+      std::memcpy(vb.data(), r + 2, 3 * sizeof(double));
+      r += 2 + 3 * sizeof(double);
+      d[b] &= std::uint8_t(db);
+      if (!sb) continue;
+      if (!s[b])
+        s[b] = 1, v[b] = vb;
+      else if (v[b] != vb)
+        d[b] = 0;
+    }
+  }
+  dormant = d, seen = s, v0 = v;
+}
+
+int Solver::owner_of(double x, double y, double z) const {
+  for (std::size_t r = 0; r < regions_.size(); ++r) {
+    const Region& R = regions_[r];
+    if (x >= R.lo[0] && x < R.hi[0] && y >= R.lo[1] && y < R.hi[1] && z >= R.lo[2] && z < R.hi[2])
+      return int(r);
+  }
+  return comm_.rank(); // not a finite position: stays (the solver's checks report it)
+}
+
+void Solver::drop_ghosts() {
+  if (ps_.size() == n_own_) return;
+  const std::uint64_t next = ps_.next_id();
+  ps_.resize(n_own_);
+  ps_.set_next_id(next);
+  for (auto& s : ghost_send_)
+    s.clear();
+  ghost_from_.assign(comm_.size() + 1, n_own_);
+  bind();
+}
+
+void Solver::decompose() {
+  // Cost weights: a particle evaluated last step counts 1, a quiet one 0.2, a dormant one 0.01.
+  const Ptrs& P = *p_;
+  std::vector<double> w(P.n);
+  for (std::uint64_t i = 0; i < P.n; ++i)
+    w[i] = !dormant_.empty() && dormant_[P.body[i]] ? 0.01 : (P.active[i] ? 1.0 : 0.2);
+  const double* X[3] = {P.x, P.y, P.z};
+  regions_.assign(comm_.size(), Region{{-kInf, -kInf, -kInf}, {kInf, kInf, kInf}});
+  auto inside = [&](const Region& R, std::uint64_t i) {
+    for (int a = 0; a < 3; ++a)
+      if (!(X[a][i] >= R.lo[a] && X[a][i] < R.hi[a])) return false;
+    return true;
+  };
+  // Depth first over groups of ranks; every rank takes part in every group's reductions.
+  struct Job {
+    int r0, r1;
+    Region R;
+  };
+  std::vector<Job> todo{{0, comm_.size(), regions_[0]}};
+  while (!todo.empty()) {
+    Job j = todo.back();
+    todo.pop_back();
+    if (j.r1 - j.r0 == 1) {
+      regions_[j.r0] = j.R;
+      continue;
+    }
+    double bb[7] = {kInf, kInf, kInf, kInf, kInf, kInf, 0.0}; // lo, -hi
+    for (std::uint64_t i = 0; i < P.n; ++i)
+      if (inside(j.R, i))
+        for (int a = 0; a < 3; ++a)
+          bb[a] = std::min(bb[a], X[a][i]), bb[3 + a] = std::min(bb[3 + a], -X[a][i]);
+    comm_.allreduce(bb, 6, Comm::Op::min);
+    int axis = 0;
+    double ext = -1;
+    for (int a = 0; a < 3; ++a)
+      if (bb[a] <= -bb[3 + a] && -bb[3 + a] - bb[a] > ext) ext = -bb[3 + a] - bb[a], axis = a;
+    const int nl = (j.r1 - j.r0) / 2;
+    double cut;
+    if (ext < 0) { // no particle in this region: any cut inside it will do
+      const double lo = j.R.lo[0], hi = j.R.hi[0];
+      cut = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi)
+            : std::isfinite(lo)                    ? lo + 1.0
+            : std::isfinite(hi)                    ? hi - 1.0
+                                                   : 0.0;
+      axis = 0;
+    } else {
+      double W = 0;
+      for (std::uint64_t i = 0; i < P.n; ++i)
+        if (inside(j.R, i)) W += w[i];
+      W = comm_.sum(W);
+      const double target = W * double(nl) / double(j.r1 - j.r0);
+      double lo = bb[axis], hi = -bb[3 + axis];
+      hi += 1e-9 * std::max(1.0, std::fabs(hi)); // the cut is exclusive on the right
+      for (int it = 0; it < 40 && hi - lo > 0; ++it) {
+        const double c = 0.5 * (lo + hi);
+        double wl = 0;
+        for (std::uint64_t i = 0; i < P.n; ++i)
+          if (X[axis][i] < c && inside(j.R, i)) wl += w[i];
+        wl = comm_.sum(wl);
+        (wl < target ? lo : hi) = c;
+      }
+      cut = hi;
+    }
+    Region L = j.R, Rr = j.R;
+    L.hi[axis] = cut;
+    Rr.lo[axis] = cut;
+    todo.push_back({j.r0 + nl, j.r1, Rr});
+    todo.push_back({j.r0, j.r0 + nl, L});
+  }
+}
+
+bool Solver::migrate(bool by_ref) {
+  const Ptrs& P = *p_;
+  const double* X = by_ref ? P.xr : P.x;
+  const double* Y = by_ref ? P.yr : P.y;
+  const double* Z = by_ref ? P.zr : P.z;
+  const int me = comm_.rank(), np = comm_.size();
+  std::vector<std::vector<std::uint32_t>> go(np);
+  std::vector<std::uint8_t> keep(P.n, 1);
+  bool moved = false;
+  for (std::uint64_t i = 0; i < P.n; ++i) {
+    const int r = owner_of(X[i], Y[i], Z[i]);
+    if (r != me) go[r].push_back(std::uint32_t(i)), keep[i] = 0, moved = true;
+  }
+  if (!comm_.any(moved)) return false;
+  const auto cols = all_columns(ps_);
+  std::vector<std::vector<char>> send(np);
+  for (int r = 0; r < np; ++r)
+    if (!go[r].empty()) pack_rows(ps_, cols, go[r].data(), go[r].size(), send[r]);
+  auto recv = comm_.exchange(send);
+  ps_.keep(keep);
+  for (int r = 0; r < np; ++r)
+    if (r != me) unpack_rows(ps_, cols, recv[r].data(), recv[r].size());
+  n_own_ = ps_.size();
+  bind();
+  return true;
+}
+
+void Solver::distribute(bool by_ref) {
+  if (regions_.empty()) decompose();
+  migrate(by_ref);
+  // Rebalance when the heaviest rank carries over 10 % more than the mean.
+  const Ptrs& P = *p_;
+  double w = 0;
+  for (std::uint64_t i = 0; i < P.n; ++i)
+    w += !dormant_.empty() && dormant_[P.body[i]] ? 0.01 : (P.active[i] ? 1.0 : 0.2);
+  double v[2] = {w, w};
+  comm_.allreduce(v, 1, Comm::Op::sum);
+  comm_.allreduce(v + 1, 1, Comm::Op::max);
+  const double mean = v[0] / comm_.size();
+  if (v[1] > 1.1 * mean) {
+    decompose();
+    migrate(by_ref);
+  }
+}
+
+void Solver::make_ghosts(double cutoff) {
+  const Ptrs& P = *p_;
+  const int me = comm_.rank(), np = comm_.size();
+  ghost_send_.assign(np, {});
+  const double c2 = cutoff * cutoff;
+  for (std::uint64_t i = 0; i < P.n; ++i) {
+    if (!skip_.empty() && skip_[i]) continue; // dormant: in no list anywhere
+    for (int r = 0; r < np; ++r)
+      if (r != me && box_dist2(regions_[r].lo, regions_[r].hi, P.xr[i], P.yr[i], P.zr[i]) < c2)
+        ghost_send_[r].push_back(std::uint32_t(i));
+  }
+  const auto cols = all_columns(ps_);
+  std::vector<std::vector<char>> send(np);
+  for (int r = 0; r < np; ++r)
+    if (!ghost_send_[r].empty())
+      pack_rows(ps_, cols, ghost_send_[r].data(), ghost_send_[r].size(), send[r]);
+  auto recv = comm_.exchange(send);
+  ghost_from_.assign(np + 1, n_own_);
+  for (int r = 0; r < np; ++r) {
+    ghost_from_[r] = ps_.size();
+    if (r != me) unpack_rows(ps_, cols, recv[r].data(), recv[r].size());
+  }
+  ghost_from_[np] = ps_.size();
+  bind();
+  if (!skip_.empty()) skip_.resize(p_->nt, 0); // ghosts are never dormant
+}
+
+void Solver::refresh_ghosts(int round) {
+  if (!comm_.distributed()) return;
+  Ptrs& P = *p_;
+  struct Field {
+    char* base;
+    std::size_t size;
+  };
+  std::vector<Field> f;
+  auto d = [&](double* p) {
+    if (p) f.push_back({reinterpret_cast<char*>(p), sizeof(double)});
+  };
+  if (round == 1) { // what the activity test and the pair loops read of a neighbour's state
+    for (double* p : {P.x, P.y, P.z, P.vx, P.vy, P.vz, P.vpx, P.vpy, P.vpz, P.hp, P.rhop})
+      d(p);
+    f.push_back({reinterpret_cast<char*>(P.disturbed), 1});
+  } else if (round == 2) { // the equation of state's and the stress's pair-term fields
+    d(P.cs), d(P.Pr);
+    for (int c = 0; c < 6; ++c)
+      d(P.Sr[c]), d(P.R[c]);
+    d(P.wdp);
+  } else { // accelerations, new and old, for the compatible energy sums
+    for (double* p : {P.ax, P.ay, P.az, P.aox, P.aoy, P.aoz})
+      d(p);
+  }
+  std::size_t row = 0;
+  for (const Field& x : f)
+    row += x.size;
+  const int np = comm_.size();
+  std::vector<std::vector<char>> send(np), recv(np);
+  for (int r = 0; r < np; ++r) {
+    const auto& rows = ghost_send_[r];
+    if (!rows.empty()) {
+      send[r].resize(rows.size() * row);
+      char* out = send[r].data();
+      for (const Field& x : f)
+        for (std::uint32_t i : rows) {
+          std::memcpy(out, x.base + std::size_t(i) * x.size, x.size);
+          out += x.size;
+        }
+    }
+    recv[r].resize((ghost_from_[r + 1] - ghost_from_[r]) * row);
+  }
+  recv[comm_.rank()].clear();
+  comm_.exchange_known(send, recv);
+  for (int r = 0; r < np; ++r) {
+    if (r == comm_.rank()) continue;
+    const std::uint64_t g0 = ghost_from_[r], k = ghost_from_[r + 1] - g0;
+    const char* in = recv[r].data();
+    for (const Field& x : f) {
+      std::memcpy(x.base + g0 * x.size, in, k * x.size);
+      in += k * x.size;
+    }
+  }
+}
+
+ParticleStore Solver::gather(const ParticleStore* local) const {
+  const ParticleStore& L = local ? *local : ps_;
+  const std::uint64_t n = local ? L.size() : n_own_;
+  std::vector<std::size_t> cols;
+  for (std::size_t c = 0; c < L.columns().size(); ++c)
+    if (L.columns()[c].flags & (kWrite | kCheckpoint)) cols.push_back(c);
+  std::vector<std::uint32_t> rows(n);
+  std::iota(rows.begin(), rows.end(), 0u);
+  std::vector<char> mine;
+  pack_rows(L, cols, rows.data(), rows.size(), mine);
+  auto all = comm_.gather(mine);
+  ParticleStore out;
+  if (comm_.rank() != 0) return out;
+  for (std::size_t c : cols) {
+    const auto& col = L.columns()[c];
+    out.add(col.name, col.type, col.flags, col.unit);
+  }
+  std::vector<std::size_t> oc(cols.size());
+  for (std::size_t k = 0; k < cols.size(); ++k)
+    oc[k] = std::size_t(&out.column(L.columns()[cols[k]].name) - out.columns().data());
+  for (const auto& buf : all)
+    unpack_rows(out, oc, buf.data(), buf.size());
+  out.meta = L.meta;
+  out.set_next_id(next_id0_);
+  // The row order one process has: by cell of the last list build, then id; by id before.
+  std::vector<std::uint64_t> perm;
+  const std::uint64_t* id = out.u64(col::id);
+  if (initialised_ && out.has("xr")) {
+    perm = NeighbourGrid::cell_order(out.f64("xr"), out.f64("yr"), out.f64("zr"), id, out.size(),
+                                     grid_.cutoff(), box_, dom_lo_.data());
+  } else {
+    perm.resize(out.size());
+    std::iota(perm.begin(), perm.end(), 0);
+    std::sort(perm.begin(), perm.end(), [&](std::uint64_t a, std::uint64_t b) { return id[a] < id[b]; });
+  }
+  out.permute(perm);
+  return out;
+}
+
+} // namespace sph

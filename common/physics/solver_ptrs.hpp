@@ -1,0 +1,27 @@
+// Raw column pointers of the solver's state for the hot loops (solver.cpp, distributed.cpp).
+#pragma once
+#include "common/physics/solver.hpp"
+
+#include <cstdint>
+
+namespace sph {
+
+struct Solver::Ptrs {
+  std::uint64_t n = 0;  ///< owned particles (the loops run over these)
+  std::uint64_t nt = 0; ///< owned + ghost rows
+  const std::uint64_t* id = nullptr;
+  double *x, *y, *z, *vx, *vy, *vz, *m, *rho, *e, *h, *p, *cs, *T, *sp;
+  std::int32_t *body, *mat;
+  double *S[6] = {}, *dS[6] = {}, *Sp[6] = {}, *Sr[6] = {}, *R[6] = {};
+
+  double *eps_p = nullptr, *edot = nullptr, *dmg = nullptr, *cl = nullptr;
+  std::uint8_t* failed = nullptr;
+  double *ax, *ay, *az, *drho, *dh = nullptr, *h0 = nullptr, *Q, *Cc, *erate;
+  double *xr, *yr, *zr, *mumax;
+  std::uint8_t *disturbed, *active;
+  double *vpx, *vpy, *vpz, *rhop, *ep, *hp, *Pr;
+  double *aox, *aoy, *aoz, *B, *Dd;
+  double *xsx = nullptr, *xsy = nullptr, *xsz = nullptr, *wdp = nullptr;
+};
+
+} // namespace sph
