@@ -130,6 +130,13 @@ foreach(t ${cli_tests})
   set_tests_properties(cli.${tn} PROPERTIES LABELS cli TIMEOUT 900)
 endforeach()
 
+# sphsolve on several MPI ranks against one rank (tests/mpi/ranks.sh).
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi.ranks COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi/ranks.sh ${CMAKE_BINARY_DIR}/bin
+                                  ${CMAKE_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi.ranks PROPERTIES LABELS mpi TIMEOUT 900)
+endif()
+
 # libFuzzer targets (make fuzz builds and runs them; tests/fuzz/run.sh).
 if(SPH_FUZZ)
   foreach(f scene particles)

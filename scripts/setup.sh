@@ -3,7 +3,7 @@
 set -euo pipefail
 PKGS=(cmake g++ make pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev
       libhdf5-dev hdf5-tools libvtk9-dev libeigen3-dev libcli11-dev libtomlplusplus-dev
-      libgtest-dev libbenchmark-dev time)
+      libgtest-dev libbenchmark-dev time libopenmpi-dev openmpi-bin)
 # `setup.sh fuzz` adds what `make fuzz` needs: clang with libFuzzer and its OpenMP runtime.
 if [[ ${1:-} == fuzz ]]; then PKGS+=(clang libclang-rt-dev libomp-dev); fi
 missing=()
