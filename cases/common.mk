@@ -2,7 +2,8 @@
 # inputs changed. A case Makefile sets CASE_SETS (extra --set options) and includes this file.
 #   make                       run the case (out/metrics.json)
 #   make SPACING="0.2 mm"      override the lattice spacing
-#   make THREADS=2             threads of sphsolve
+#   make THREADS=2             threads of sphsolve (per MPI rank)
+#   make RANKS=4               run sphsolve on 4 MPI ranks (mpirun -np 4; docs/mpi.md)
 #   make vtk / pictures        ParaView series (out/vtk/series.pvd) and PNG pictures (out/pictures)
 #   make clean
 ROOT     := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
@@ -11,6 +12,9 @@ OUT      ?= out
 SCENE    ?= scene.toml
 THREADS  ?= $(shell nproc)
 SPACING  ?=
+RANKS    ?= 1
+MPIRUN   ?= mpirun
+LAUNCH   := $(if $(filter-out 1,$(RANKS)),$(MPIRUN) -np $(RANKS))
 SETS     := $(CASE_SETS) $(if $(SPACING),--set 'discretization.spacing=$(SPACING)') $(EXTRA_SETS)
 
 SHELL := /bin/bash
@@ -39,10 +43,10 @@ $(OUT)/run/final.h5: $(OUT)/particles.h5 $(SCENE) | $(BIN)/sphsolve
 	@if [ -f $(OUT)/run/checkpoint.h5 ] && [ $(OUT)/run/checkpoint.h5 -nt $(OUT)/particles.h5 ] \
 	    && [ ! -f $(OUT)/run/final.h5 ]; then \
 	  echo "sphsolve: continuing from $(OUT)/run/checkpoint.h5"; \
-	  /usr/bin/time -v -o $(OUT)/time.sphsolve $(BIN)/sphsolve $(SCENE) $(OUT)/particles.h5 -o $(OUT)/run --threads $(THREADS) --restart $(SETS); \
+	  /usr/bin/time -v -o $(OUT)/time.sphsolve $(LAUNCH) $(BIN)/sphsolve $(SCENE) $(OUT)/particles.h5 -o $(OUT)/run --threads $(THREADS) --restart $(SETS); \
 	else \
 	  rm -rf $(OUT)/run; \
-	  /usr/bin/time -v -o $(OUT)/time.sphsolve $(BIN)/sphsolve $(SCENE) $(OUT)/particles.h5 -o $(OUT)/run --threads $(THREADS) $(SETS); \
+	  /usr/bin/time -v -o $(OUT)/time.sphsolve $(LAUNCH) $(BIN)/sphsolve $(SCENE) $(OUT)/particles.h5 -o $(OUT)/run --threads $(THREADS) $(SETS); \
 	fi 2>&1 | tee $(OUT)/log.sphsolve; test -f $@
 
 $(OUT)/metrics.json: $(OUT)/run/final.h5 | $(BIN)/sphpost

@@ -216,7 +216,7 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
   auto t0 = std::chrono::steady_clock::now();
   auto last_ckpt_wall = t0;
   const std::int64_t step0 = solver.step_count();
-  double psteps = 0;
+  double psteps = 0, ghost_steps = 0;
   const int diag_every = 10;
   RunSummary sum;
 
@@ -251,6 +251,7 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
       throw;
     }
     psteps += double(solver.global_count());
+    ghost_steps += double(solver.particles().size() - solver.owned_count());
     if ((solver.step_count() % diag_every) == 0 || solver.time() >= t_end)
       log_row(solver.diagnostics());
     // Stages: retire bodies whose time has come.
@@ -349,16 +350,20 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
                 (unsigned long long)d.removed_count);
   }
   if (comm.distributed()) { // the communication share (docs/mpi.md)
-    double c[4] = {comm.stats().seconds, comm.stats().seconds, double(comm.stats().bytes),
-                   double(comm.stats().messages)};
+    double c[6] = {comm.stats().seconds,        comm.stats().seconds,
+                   double(comm.stats().bytes),   double(comm.stats().messages),
+                   double(comm.stats().reductions), ghost_steps};
     comm.allreduce(c, 1, Comm::Op::min);
     comm.allreduce(c + 1, 1, Comm::Op::max);
-    comm.allreduce(c + 2, 2, Comm::Op::sum);
+    comm.allreduce(c + 2, 4, Comm::Op::sum);
+    const double rs = double(std::max<std::int64_t>(sum.steps, 1)) * comm.size();
     if (opt.verbose && root)
       std::printf("sphsolve: %d ranks: communication %.3g-%.3g s per rank (%.1f-%.1f %% of the "
-                  "run), %.4g MB in %.0f messages\n",
+                  "run), %.4g MB in %.0f messages; per rank and step: %.0f bytes, %.2f messages, "
+                  "%.2f collectives, %.0f ghosts\n",
                   comm.size(), c[0], c[1], 100.0 * c[0] / sum.wall_seconds,
-                  100.0 * c[1] / sum.wall_seconds, c[2] / 1e6, c[3]);
+                  100.0 * c[1] / sum.wall_seconds, c[2] / 1e6, c[3], c[2] / rs, c[3] / rs,
+                  c[4] / rs, c[5] / rs);
   }
   return sum;
 }
