@@ -162,6 +162,7 @@ MetricsReport compute_metrics(const ParticleStore& state, const MetricsContext& 
   // Plate analyses, one per body, shared by its hole/crater/perforation metrics.
   std::map<std::string, CraterResult> plates;
   std::map<std::string, TargetGeometry> geoms;
+  std::map<std::string, CraterOptions> plate_opts;
   auto plate = [&](const MetricSpec& ms) -> const CraterResult& {
     auto it = plates.find(ms.body);
     if (it != plates.end()) return it->second;
@@ -175,6 +176,7 @@ MetricsReport compute_metrics(const ParticleStore& state, const MetricsContext& 
     co.plate.normal = g.normal;
     co.impact_point = g.impact_point;
     co.rays = opt.rays;
+    plate_opts[ms.body] = co;
     CraterResult r = measure_crater(state, ms.body, co);
     Json& o = root[ms.body];
     o["normal"] = vec(g.normal);
@@ -232,8 +234,26 @@ MetricsReport compute_metrics(const ParticleStore& state, const MetricsContext& 
         b.row(ms.body, "crater volume", fmtg(c.volume * 1e9) + " mm3");
       }
     } else if (ms.kind == "perforation") {
-      const CraterResult& c = plate(ms);
+      CraterResult c = plate(ms);
       Json& o = root[ms.body];
+      // A body that one can see through already in the first state (an open-cell foam's
+      // channels) is perforated only by a through-hole wider than its initial see-through
+      // opening by more than two lattice spacings (docs/metrics.md), or by detached spall.
+      if (ctx.first && body_id(*ctx.first, ms.body) >= 0) {
+        const CraterResult c0 = measure_crater(*ctx.first, ms.body, plate_opts[ms.body]);
+        o["see_through_initially"] = c0.through_hole;
+        if (c0.through_hole) {
+          const double d0 = c0.hole.outline.area_diameter, d1 = c.hole.outline.area_diameter;
+          const double sp = c0.spacing;
+          o["initial_opening_mm"] = d0 * kMm;
+          o["opening_mm"] = d1 * kMm;
+          c.through_hole = c.through_hole && d1 > d0 + 2.0 * sp;
+          c.perforated = c.through_hole || c.spall;
+          b.row(ms.body, "see-through opening, first / this state",
+                fmt(d0 * kMm, 3) + " / " + fmt(d1 * kMm, 3) + " mm (" +
+                    (c.through_hole ? "grown: perforated" : "not grown by 2 spacings") + ")");
+        }
+      }
       o["perforated"] = c.perforated;
       o["through_hole"] = c.through_hole;
       o["spall_detached"] = c.spall;

@@ -199,3 +199,36 @@ TEST(Post, SceneHoleUsesTheProjectilePath) {
   EXPECT_THROW(scene_hole(last, scene, "nope"), InputError);
   fs::remove_all(dir);
 }
+
+// An open-cell foam can be seen through in its initial state: its perforation is judged against
+// the first state's see-through opening (grown by more than two spacings), not by the opening
+// alone. Plate with a 3 mm channel first; the same channel later is no perforation, a 8 mm hole is.
+TEST(Post, PerforationOfABodySeenThroughInitiallyIsJudgedAgainstTheFirstState) {
+  const double s = 0.5 * mm;
+  auto plate = [&](double hole_r) {
+    auto ps = make_snapshot_store({"projectile", "foam"});
+    add_lattice_box(ps, 1, {-10 * mm, -10 * mm, -3 * mm}, {10 * mm, 10 * mm, 0}, s, 2700, {0, 0, 0},
+                    [&](const Vec3& x) { return std::hypot(x[0], x[1]) >= hole_r; });
+    return ps;
+  };
+  ParticleStore first = plate(1.5 * mm), same = plate(1.5 * mm), holed = plate(4 * mm);
+  MetricSpec ms;
+  ms.kind = "perforation";
+  ms.body = "foam";
+  ms.experiment_bool = true;
+  ms.normal = Vec3{0, 0, 1};
+  ms.impact_point = Vec3{0, 0, 0};
+  MetricsContext ctx;
+  ctx.first = &first;
+  for (int k = 0; k < 2; ++k) {
+    MetricsReport rep = compute_metrics(k == 0 ? same : holed, ctx, {ms});
+    const Json& b = member(rep.json, "foam");
+    EXPECT_TRUE(member(b, "see_through_initially").boolean());
+    EXPECT_NEAR(member(b, "initial_opening_mm").number(), 3.0, s / mm);
+    EXPECT_EQ(member(b, "perforated").boolean(), k == 1) << "case " << k;
+    EXPECT_EQ(member(b, "through_hole").boolean(), k == 1) << "case " << k;
+  }
+  // Without a first state the opening alone counts (as for a solid plate).
+  MetricsReport alone = compute_metrics(same, MetricsContext{}, {ms});
+  EXPECT_TRUE(member(member(alone.json, "foam"), "perforated").boolean());
+}
