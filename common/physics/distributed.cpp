@@ -287,7 +287,11 @@ void Solver::make_ghosts(double cutoff) {
       if (r != me && box_dist2(regions_[r].lo, regions_[r].hi, P.xr[i], P.yr[i], P.zr[i]) < c2)
         ghost_send_[r].push_back(std::uint32_t(i));
   }
-  const auto cols = all_columns(ps_);
+  // What a ghost needs before the step's refreshes (refresh_ghosts) bring the rest: identity,
+  // mass, body, and the positions the lists are built from (reference positions on restart).
+  std::vector<std::size_t> cols;
+  for (const char* name : {col::id, col::body, col::mass, col::x, col::y, col::z, "xr", "yr", "zr"})
+    cols.push_back(std::size_t(&ps_.column(name) - ps_.columns().data()));
   std::vector<std::vector<char>> send(np);
   for (int r = 0; r < np; ++r)
     if (!ghost_send_[r].empty())

@@ -709,8 +709,13 @@ void Solver::prepare() {
   const double eps_a = as ? scene_.physics.artificial_stress->epsilon : 0.0;
   std::int64_t bad = -1;
   int bad_status = 0;
+  // A particle not evaluated this step has never been disturbed (the flag is sticky): its state
+  // and so everything below is what the first call computed, which the scratch columns hold.
+  const bool all = !prepared_;
+  prepared_ = true;
 #pragma omp parallel for schedule(static)
   for (std::uint64_t i = 0; i < P.n; ++i) {
+    if (!all && !P.active[i]) continue;
     const MaterialParams& mp = mats_[P.mat[i]];
     if (P.active[i]) {
       double p, c2;

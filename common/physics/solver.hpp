@@ -115,6 +115,7 @@ private:
   std::uint64_t n_active_ = 0;
   std::uint64_t pair_evals_ = 0;
   bool initialised_ = false;
+  bool prepared_ = false; ///< prepare() has evaluated every particle once in this process
   bool compatible_ = true; ///< compatible energy update (run.energy_update)
   std::array<double, 3> dom_lo_{}, dom_hi_{};
   double removed_mass_ = 0, removed_ekin_ = 0, removed_eint_ = 0;
