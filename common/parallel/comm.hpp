@@ -11,9 +11,9 @@
 namespace sph {
 
 struct CommStats {
-  double seconds = 0;          ///< wall time spent in communication calls (waits included)
-  std::uint64_t bytes = 0;     ///< bytes this rank sent
-  std::uint64_t messages = 0;  ///< point-to-point messages this rank sent
+  double seconds = 0;           ///< wall time spent in communication calls (waits included)
+  std::uint64_t bytes = 0;      ///< bytes this rank sent
+  std::uint64_t messages = 0;   ///< point-to-point messages this rank sent
   std::uint64_t reductions = 0; ///< collective reductions / gathers / broadcasts
 };
 

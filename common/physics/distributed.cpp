@@ -395,7 +395,8 @@ ParticleStore Solver::gather(const ParticleStore* local) const {
   } else {
     perm.resize(out.size());
     std::iota(perm.begin(), perm.end(), 0);
-    std::sort(perm.begin(), perm.end(), [&](std::uint64_t a, std::uint64_t b) { return id[a] < id[b]; });
+    std::sort(perm.begin(), perm.end(),
+              [&](std::uint64_t a, std::uint64_t b) { return id[a] < id[b]; });
   }
   out.permute(perm);
   return out;

@@ -342,17 +342,19 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
                 "%.3g particle-steps/s, %llu particles, %.3g pair evaluations\n",
                 sum.interrupted ? "interrupted" : "finished", sum.time * 1e6,
                 (long long)solver.step_count(), (long long)sum.steps, sum.wall_seconds,
-                sum.particle_steps_per_second, (unsigned long long)sum.particles,
-                pair_evals);
+                sum.particle_steps_per_second, (unsigned long long)sum.particles, pair_evals);
     std::printf("sphsolve: mass %.9g kg, momentum (%.6g, %.6g, %.6g) kg m/s, energy kin %.6g J "
                 "int %.6g J total %.9g J; removed %llu particles\n",
                 d.mass, d.px, d.py, d.pz, d.e_kin, d.e_int, d.e_total(),
                 (unsigned long long)d.removed_count);
   }
   if (comm.distributed()) { // the communication share (docs/mpi.md)
-    double c[6] = {comm.stats().seconds,        comm.stats().seconds,
-                   double(comm.stats().bytes),   double(comm.stats().messages),
-                   double(comm.stats().reductions), ghost_steps};
+    double c[6] = {comm.stats().seconds,
+                   comm.stats().seconds,
+                   double(comm.stats().bytes),
+                   double(comm.stats().messages),
+                   double(comm.stats().reductions),
+                   ghost_steps};
     comm.allreduce(c, 1, Comm::Op::min);
     comm.allreduce(c + 1, 1, Comm::Op::max);
     comm.allreduce(c + 2, 4, Comm::Op::sum);

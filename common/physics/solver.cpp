@@ -336,8 +336,8 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
       throw InputError(std::string("particle file lacks the i32 column '") + c + "'");
   n_global_ = comm_.sum(std::uint64_t(ps_.size()));
   if (n_global_ == 0) throw InputError("particle file holds no particles");
-  if (comm_.distributed() && (scene_.run.periodic[0] || scene_.run.periodic[1] ||
-                              scene_.run.periodic[2]))
+  if (comm_.distributed() &&
+      (scene_.run.periodic[0] || scene_.run.periodic[1] || scene_.run.periodic[2]))
     throw InputError("run.periodic: periodic axes are not supported on several MPI ranks yet; "
                      "run this scene on one rank");
 
@@ -877,7 +877,8 @@ void Solver::compute_dt() {
         const double da = 0.25 * std::sqrt(P.h[i] / a);
         if (da < d) d = da, why = 1;
       }
-      if (d < mine.dt || (d == mine.dt && P.id[i] < mine.id)) mine = {d, std::int64_t(i), why, P.id[i]};
+      if (d < mine.dt || (d == mine.dt && P.id[i] < mine.id))
+        mine = {d, std::int64_t(i), why, P.id[i]};
     }
 #pragma omp critical(sph_dt)
     if (mine.dt < best.dt || (mine.dt == best.dt && mine.id < best.id)) best = mine;
@@ -1112,9 +1113,16 @@ Diagnostics Solver::diagnostics() const {
   for (std::uint64_t i = 0; i < P.n; ++i)
     v2max = std::max(v2max, P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i] + P.vz[i] * P.vz[i]);
   if (comm_.distributed()) { // sums of per-rank sums: equal to one rank's within round-off
-    double v[10] = {d.mass,         d.px,           d.py,          d.pz,
-                    d.e_kin,        d.e_int,        d.removed_mass, d.removed_e_kin,
-                    d.removed_e_int, double(removed_count_)};
+    double v[10] = {d.mass,
+                    d.px,
+                    d.py,
+                    d.pz,
+                    d.e_kin,
+                    d.e_int,
+                    d.removed_mass,
+                    d.removed_e_kin,
+                    d.removed_e_int,
+                    double(removed_count_)};
     comm_.allreduce(v, 10, Comm::Op::sum);
     d.mass = v[0], d.px = v[1], d.py = v[2], d.pz = v[3], d.e_kin = v[4], d.e_int = v[5];
     d.removed_mass = v[6], d.removed_e_kin = v[7], d.removed_e_int = v[8];

@@ -3,11 +3,11 @@
 // kinetic + internal energy conserved to round-off, quiet-particle skipping, checkpoints.
 #pragma once
 #include "common/core/particles.hpp"
+#include "common/parallel/comm.hpp"
 #include "common/physics/eos.hpp"
 #include "common/physics/failure.hpp"
 #include "common/physics/neighbours.hpp"
 #include "common/physics/strength.hpp"
-#include "common/parallel/comm.hpp"
 #include "common/scene/scene.hpp"
 
 #include <array>
@@ -115,7 +115,7 @@ private:
   std::uint64_t n_active_ = 0;
   std::uint64_t pair_evals_ = 0;
   bool initialised_ = false;
-  bool prepared_ = false; ///< prepare() has evaluated every particle once in this process
+  bool prepared_ = false;  ///< prepare() has evaluated every particle once in this process
   bool compatible_ = true; ///< compatible energy update (run.energy_update)
   std::array<double, 3> dom_lo_{}, dom_hi_{};
   double removed_mass_ = 0, removed_ekin_ = 0, removed_eint_ = 0;
@@ -139,7 +139,7 @@ private:
   std::uint64_t n_own_ = 0, n_global_ = 0, next_id0_ = 0;
   std::vector<Region> regions_;
   std::vector<std::vector<std::uint32_t>> ghost_send_; // per rank: owned rows sent as ghosts
-  std::vector<std::uint64_t> ghost_from_;               // per rank: first ghost row (+ end)
+  std::vector<std::uint64_t> ghost_from_;              // per rank: first ghost row (+ end)
   int owner_of(double x, double y, double z) const;
   void drop_ghosts();
   void decompose();

@@ -278,7 +278,7 @@ shape = { type = "box", min = [0.01, -0.001, -0.001], max = [0.012, 0.001, 0.001
     a.step();
     b.step();
   }
-  EXPECT_EQ(a.dormant_bodies(), 1); // projectile and plate woke when they met; c sleeps
+  EXPECT_EQ(a.dormant_bodies(), 1);      // projectile and plate woke when they met; c sleeps
   EXPECT_GT(a.diagnostics().e_int, 0.0); // the impact happened
   EXPECT_EQ(a.time(), b.time());
   expect_same_state(a.particles(), b.particles());
