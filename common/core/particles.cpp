@@ -205,4 +205,18 @@ void ParticleStore::append(const ParticleStore& other) {
     ids[i] = next_id_++;
 }
 
+std::size_t type_size(ColumnType t) {
+  switch (t) {
+  case ColumnType::f64:
+    return 8;
+  case ColumnType::i32:
+    return 4;
+  case ColumnType::u64:
+    return 8;
+  case ColumnType::u8:
+    return 1;
+  }
+  return 8;
+}
+
 } // namespace sph

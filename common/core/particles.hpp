@@ -92,6 +92,8 @@ private:
 };
 
 const char* type_name(ColumnType t);
+/// Bytes of one value of a column type.
+std::size_t type_size(ColumnType t);
 
 /// Adds the columns of a particle file as foamgen writes it (common/core/columns.hpp; units in
 /// docs/file-format.md): positions and initial positions, velocity, mass, density, specific

@@ -154,19 +154,6 @@ hid_t mem_type(ColumnType t) {
   }
   return H5T_NATIVE_DOUBLE;
 }
-std::size_t type_size(ColumnType t) {
-  switch (t) {
-  case ColumnType::f64:
-    return 8;
-  case ColumnType::i32:
-    return 4;
-  case ColumnType::u64:
-    return 8;
-  case ColumnType::u8:
-    return 1;
-  }
-  return 8;
-}
 
 const void* raw(const ParticleStore::Data& d) {
   return std::visit([](const auto& v) -> const void* { return v.data(); }, d);

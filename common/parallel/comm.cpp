@@ -73,12 +73,21 @@ Comm Comm::world() {
   return c;
 }
 
+namespace {
+#ifdef SPH_HAVE_MPI
+void allreduce_in_place(void* v, int n, MPI_Datatype t, Comm::Op op, std::intptr_t h,
+                        CommStats& st) {
+  Timer timer{st};
+  ++st.reductions;
+  MPI_Allreduce(MPI_IN_PLACE, v, n, t, to_op(op), to_mpi(h));
+}
+#endif
+} // namespace
+
 void Comm::allreduce(double* v, int n, Op op) const {
   if (size_ == 1) return;
 #ifdef SPH_HAVE_MPI
-  Timer t{*stats_};
-  ++stats_->reductions;
-  MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, to_op(op), to_mpi(handle_));
+  allreduce_in_place(v, n, MPI_DOUBLE, op, handle_, *stats_);
 #else
   (void)v, (void)n, (void)op;
 #endif
@@ -87,9 +96,7 @@ void Comm::allreduce(double* v, int n, Op op) const {
 void Comm::allreduce(std::uint64_t* v, int n, Op op) const {
   if (size_ == 1) return;
 #ifdef SPH_HAVE_MPI
-  Timer t{*stats_};
-  ++stats_->reductions;
-  MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_UINT64_T, to_op(op), to_mpi(handle_));
+  allreduce_in_place(v, n, MPI_UINT64_T, op, handle_, *stats_);
 #else
   (void)v, (void)n, (void)op;
 #endif

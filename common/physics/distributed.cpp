@@ -30,19 +30,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::size_t elem_size(ColumnType t) {
-  switch (t) {
-  case ColumnType::f64:
-  case ColumnType::u64:
-    return 8;
-  case ColumnType::i32:
-    return 4;
-  case ColumnType::u8:
-    return 1;
-  }
-  return 8;
-}
-
 char* column_bytes(ParticleStore::Column& c) {
   return std::visit([](auto& v) { return reinterpret_cast<char*>(v.data()); }, c.data);
 }
@@ -55,12 +42,12 @@ void pack_rows(const ParticleStore& ps, const std::vector<std::size_t>& cols,
                const std::uint32_t* rows, std::size_t nrows, std::vector<char>& out) {
   std::size_t bytes = 0;
   for (std::size_t c : cols)
-    bytes += elem_size(ps.columns()[c].type) * nrows;
+    bytes += type_size(ps.columns()[c].type) * nrows;
   std::size_t at = out.size();
   out.resize(at + bytes);
   for (std::size_t c : cols) {
     const auto& col = ps.columns()[c];
-    const std::size_t es = elem_size(col.type);
+    const std::size_t es = type_size(col.type);
     const char* src = column_bytes(col);
     for (std::size_t k = 0; k < nrows; ++k, at += es)
       std::memcpy(out.data() + at, src + std::size_t(rows[k]) * es, es);
@@ -72,7 +59,7 @@ void unpack_rows(ParticleStore& ps, const std::vector<std::size_t>& cols, const 
                  std::size_t bytes) {
   std::size_t row_bytes = 0;
   for (std::size_t c : cols)
-    row_bytes += elem_size(ps.columns()[c].type);
+    row_bytes += type_size(ps.columns()[c].type);
   if (row_bytes == 0 || bytes == 0) return;
   if (bytes % row_bytes != 0) throw RuntimeFailure("internal: ragged particle message");
   const std::size_t k = bytes / row_bytes;
@@ -82,7 +69,7 @@ void unpack_rows(ParticleStore& ps, const std::vector<std::size_t>& cols, const 
   std::size_t at = 0;
   for (std::size_t c : cols) {
     auto& col = ps.columns()[c];
-    const std::size_t es = elem_size(col.type);
+    const std::size_t es = type_size(col.type);
     std::memcpy(column_bytes(col) + n0 * es, buf + at, k * es);
     at += k * es;
   }
