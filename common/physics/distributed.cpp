@@ -275,9 +275,10 @@ void Solver::make_ghosts(double cutoff) {
         ghost_send_[r].push_back(std::uint32_t(i));
   }
   // What a ghost needs before the step's refreshes (refresh_ghosts) bring the rest: identity,
-  // mass, body, and the positions the lists are built from (reference positions on restart).
+  // mass, body, material, spacing (contact) and the positions the lists are built from.
   std::vector<std::size_t> cols;
-  for (const char* name : {col::id, col::body, col::mass, col::x, col::y, col::z, "xr", "yr", "zr"})
+  for (const char* name : {col::id, col::body, col::material, col::mass, col::spacing, col::x,
+                           col::y, col::z, "xr", "yr", "zr"})
     cols.push_back(std::size_t(&ps_.column(name) - ps_.columns().data()));
   std::vector<std::vector<char>> send(np);
   for (int r = 0; r < np; ++r)

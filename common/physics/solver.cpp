@@ -62,6 +62,7 @@ struct PairConsts {
   double L[3];
   const std::uint8_t* pressure_only; // [nb*nb]
   int nb;
+  const double* bulk; ///< per material: rho0 c0^2 (Pa), the contact stiffness of pressure pairs
 };
 
 template <bool STR, bool AS, bool PER, bool IFC> struct PairTerm {
@@ -86,6 +87,18 @@ template <bool STR, bool AS, bool PER, bool IFC> struct PairTerm {
         tx = iso * gx;
         ty = iso * gy;
         tz = iso * gz;
+        // Contact: particles of the two bodies closer than their mean lattice spacing d repel
+        // with a linear spring of stiffness K d (K the softer bulk modulus), i.e. a contact
+        // stress K (d - r)/d, so that they cannot pass through each other (docs/solver.md).
+        const double d = 0.5 * (P.sp[i] + P.sp[j]);
+        if (r2 < d * d && r2 > 0.0) {
+          const double r = std::sqrt(r2);
+          const double f = std::min(K.bulk[P.mat[i]], K.bulk[P.mat[j]]) * d * (d - r);
+          const double c = f / (r * P.m[i] * P.m[j]);
+          tx += c * dx;
+          ty += c * dy;
+          tz += c * dz;
+        }
         return;
       }
     }
@@ -352,6 +365,7 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
                        "' which no body of the scene uses (scene materials: " + valid + ")");
     }
     mats_.push_back(make_material_params(it->second, scene_.physics));
+    bulk_.push_back(mats_.back().eos.rho0 * mats_.back().eos.c0 * mats_.back().eos.c0);
   }
   const std::uint64_t n = ps_.size();
   {
@@ -803,6 +817,7 @@ void Solver::force_pass() {
   for (int a = 0; a < 3; ++a)
     K.L[a] = box_.on[a] ? box_.length(a) : 0.0;
   K.pressure_only = pressure_only_.data();
+  K.bulk = bulk_.data();
   K.nb = int(ps_.meta.body_names.size());
 
   static const auto ftab = force_table(std::make_integer_sequence<int, 64>{});

@@ -106,6 +106,7 @@ private:
   Scene scene_;
   ParticleStore ps_;
   std::vector<MaterialParams> mats_;
+  std::vector<double> bulk_; ///< per material: rho0 c0^2, the contact stiffness (pressure pairs)
   NeighbourGrid grid_;
   PeriodicBox box_;
   double skin_ = 0, h_max_ = 0;

@@ -63,6 +63,8 @@ struct RingsResult {
   double vA = 0, vB = 0;     ///< mean x-velocities of the rings (A starts at +v, B at -v)
   double gap = 0;            ///< min x of ring B - max x of ring A (particle centres)
   double v0 = 0, t_end = 0, t_turn = 0;
+  double min_cross = 1e9; ///< closest approach of particles of different rings (every 100 steps)
+  double min_gap = 1e9;   ///< smallest gap (every 100 steps): < 0 when the rings overlap in x
   std::int64_t steps = 0;
   std::uint64_t n = 0;
 };
@@ -71,7 +73,7 @@ constexpr double kDx = 2.5e-3;
 constexpr int kLayers = 3;
 constexpr double kRi = 0.03, kRo = 0.04, kSep = 0.041;
 
-RingsResult run_rings(bool artificial_stress) {
+RingsResult run_rings(bool artificial_stress, bool pressure_only = false) {
   const double rho0 = 1000.0, E = 1.0e7, nu = 0.3975;
   const double K = E / (3.0 * (1.0 - 2.0 * nu)), G = E / (2.0 * (1.0 + nu));
   const double c0 = std::sqrt(K / rho0); // 127.5 m/s
@@ -85,6 +87,7 @@ RingsResult run_rings(bool artificial_stress) {
       rho0, c0, G, nu);
   std::string phys = "strength = true\nfailure = false\n";
   if (artificial_stress) phys += "artificial_stress = { epsilon = 0.3, n = 4 }\n";
+  if (pressure_only) phys += "interaction = [{ bodies = [\"A\", \"B\"], mode = \"pressure\" }]\n";
   Scene sc = parse_scene(
       solid_scene({{"A", "rubber"}, {"B", "rubber"}}, phys, "end_time = 1\ncfl = 0.6\n", mat),
       "rings");
@@ -117,6 +120,14 @@ RingsResult run_rings(bool artificial_stress) {
     r.components = c.count;
     r.each_one_body = int(piece_body.size()) == c.count;
     r.vA = pa / double(na), r.vB = pb / double(nb), r.gap = xb - xa;
+    r.min_gap = std::min(r.min_gap, r.gap);
+    const double* y = qs.f64(col::y);
+    const double* z = qs.f64(col::z);
+    for (std::uint64_t i = 0; i < qs.size(); ++i) // the contact zone: |x| within 2 spacings
+      if (b[i] == 0 && std::fabs(x[i]) < 2 * kDx)
+        for (std::uint64_t j = 0; j < qs.size(); ++j)
+          if (b[j] == 1 && std::fabs(x[j]) < 2 * kDx)
+            r.min_cross = std::min(r.min_cross, std::hypot(x[i] - x[j], y[i] - y[j], z[i] - z[j]));
     if (r.t_turn == 0 && r.vA < 0) r.t_turn = q.time();
   };
   const double h = 1.2 * kDx;
@@ -164,4 +175,25 @@ TEST(SolidRings, WithoutArtificialStressTheTensileInstabilityBreaksThem) {
               r.components, r.t_end * 1e3, r.vA, r.vB, (unsigned long long)r.n, (long long)r.steps,
               seconds_since(t0));
   EXPECT_GT(r.components, 2);
+}
+
+// Pressure-only interaction (no tension or shear across the interface) with the contact force:
+// the rings do not pass into each other (closest approach of particles of different rings above
+// half a spacing; without the contact term they interpenetrated by 3-4 mm) and still bounce
+// and separate in one piece each.
+TEST(SolidRings, PressureOnlyContactKeepsTheRingsApartAndTheyBounce) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const RingsResult r = run_rings(true, true);
+  std::printf("[solid] rubber rings, pressure-only contact: %d pieces (%s), closest approach %.2f "
+              "mm, smallest gap %.2f mm (spacing %.2f mm), ring velocities %.2f / %.2f m/s, gap "
+              "%.1f mm at %.1f ms; %.1f s\n",
+              r.components, r.each_one_body ? "one ring each" : "mixed", r.min_cross * 1e3,
+              r.min_gap * 1e3, kDx * 1e3, r.vA, r.vB, r.gap * 1e3, r.t_end * 1e3,
+              seconds_since(t0));
+  EXPECT_GT(r.min_cross, 0.5 * kDx);
+  EXPECT_GT(r.min_gap, 0.5 * kDx); // the outermost particles of the two rings never cross over
+  EXPECT_EQ(r.components, 2);
+  EXPECT_TRUE(r.each_one_body);
+  EXPECT_LT(r.vA, -0.1 * r.v0);
+  EXPECT_GT(r.vB, 0.1 * r.v0);
 }
