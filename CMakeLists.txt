@@ -134,7 +134,8 @@ endforeach()
 if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME mpi.ranks COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi/ranks.sh ${CMAKE_BINARY_DIR}/bin
                                   ${CMAKE_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
-  set_tests_properties(mpi.ranks PROPERTIES LABELS mpi TIMEOUT 900)
+  # Run alone: ranks that wait poll the CPU, and oversubscribed ranks slow every other test.
+  set_tests_properties(mpi.ranks PROPERTIES LABELS mpi TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
 
 # libFuzzer targets (make fuzz builds and runs them; tests/fuzz/run.sh).
