@@ -342,6 +342,7 @@ void Solver::refresh_ghosts(int round) {
   for (int r = 0; r < np; ++r) {
     if (r == comm_.rank()) continue;
     const std::uint64_t g0 = ghost_from_[r], k = ghost_from_[r + 1] - g0;
+    if (k == 0) continue; // nothing from this rank (and no buffer to read)
     const char* in = recv[r].data();
     for (const Field& x : f) {
       std::memcpy(x.base + g0 * x.size, in, k * x.size);
