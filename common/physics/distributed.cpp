@@ -147,12 +147,19 @@ void Solver::drop_ghosts() {
   bind();
 }
 
+// Cost weight of owned particle i for the bisection: evaluated last step 1, quiet 0.2, dormant
+// 0.01.
+double Solver::cost_weight(std::uint64_t i) const {
+  const Ptrs& P = *p_;
+  if (!dormant_.empty() && dormant_[P.body[i]]) return 0.01;
+  return P.active[i] ? 1.0 : 0.2;
+}
+
 void Solver::decompose() {
-  // Cost weights: a particle evaluated last step counts 1, a quiet one 0.2, a dormant one 0.01.
   const Ptrs& P = *p_;
   std::vector<double> w(P.n);
   for (std::uint64_t i = 0; i < P.n; ++i)
-    w[i] = !dormant_.empty() && dormant_[P.body[i]] ? 0.01 : (P.active[i] ? 1.0 : 0.2);
+    w[i] = cost_weight(i);
   const double* X[3] = {P.x, P.y, P.z};
   regions_.assign(comm_.size(), Region{{-kInf, -kInf, -kInf}, {kInf, kInf, kInf}});
   auto inside = [&](const Region& R, std::uint64_t i) {
@@ -252,7 +259,7 @@ void Solver::distribute(bool by_ref) {
   const Ptrs& P = *p_;
   double w = 0;
   for (std::uint64_t i = 0; i < P.n; ++i)
-    w += !dormant_.empty() && dormant_[P.body[i]] ? 0.01 : (P.active[i] ? 1.0 : 0.2);
+    w += cost_weight(i);
   double v[2] = {w, w};
   comm_.allreduce(v, 1, Comm::Op::sum);
   comm_.allreduce(v + 1, 1, Comm::Op::max);

@@ -73,37 +73,28 @@ void truncate_csv(const std::string& path, std::int64_t step) {
 void write_output(Solver& s, const std::string& path) {
   ParticleStore& ps = s.particles();
   const std::uint64_t n = ps.size();
-  if (s.comm().distributed()) { // gathered onto rank 0, which writes
-    std::vector<double> keep[3];
-    const char* cols[3] = {col::p, col::cs, col::temperature};
-    for (int k = 0; k < 3; ++k)
-      keep[k].assign(ps.f64(cols[k]), ps.f64(cols[k]) + n);
-    s.refresh_output_fields();
-    ps.meta.time = s.time();
-    ps.meta.step = s.step_count();
-    ParticleStore all = s.gather();
-    for (int k = 0; k < 3; ++k)
-      std::copy(keep[k].begin(), keep[k].end(), ps.f64(cols[k]));
-    if (s.comm().rank() == 0) write_particles(path, all, kWrite);
-    return;
-  }
-  std::vector<double> p(ps.f64(col::p), ps.f64(col::p) + n);
-  std::vector<double> c(ps.f64(col::cs), ps.f64(col::cs) + n);
-  std::vector<double> T(ps.f64(col::temperature), ps.f64(col::temperature) + n);
+  const char* cols[3] = {col::p, col::cs, col::temperature};
+  std::vector<double> keep[3];
+  for (int k = 0; k < 3; ++k)
+    keep[k].assign(ps.f64(cols[k]), ps.f64(cols[k]) + n);
+  struct Restore { // the solver's own p, c, T come back whether the write succeeds or throws
+    ParticleStore& ps;
+    const char* const* cols;
+    std::vector<double>* keep;
+    ~Restore() {
+      for (int k = 0; k < 3; ++k)
+        std::copy(keep[k].begin(), keep[k].end(), ps.f64(cols[k]));
+    }
+  } restore{ps, cols, keep};
   s.refresh_output_fields();
   ps.meta.time = s.time();
   ps.meta.step = s.step_count();
-  try {
+  if (!s.comm().distributed()) {
     write_particles(path, ps, kWrite);
-  } catch (...) {
-    std::copy(p.begin(), p.end(), ps.f64(col::p));
-    std::copy(c.begin(), c.end(), ps.f64(col::cs));
-    std::copy(T.begin(), T.end(), ps.f64(col::temperature));
-    throw;
+  } else { // gathered onto rank 0, which writes
+    ParticleStore all = s.gather();
+    if (s.comm().rank() == 0) write_particles(path, all, kWrite);
   }
-  std::copy(p.begin(), p.end(), ps.f64(col::p));
-  std::copy(c.begin(), c.end(), ps.f64(col::cs));
-  std::copy(T.begin(), T.end(), ps.f64(col::temperature));
 }
 
 std::string snap_name(const std::string& dir, long long k) {

@@ -143,6 +143,7 @@ private:
   std::vector<std::uint64_t> ghost_from_;              // per rank: first ghost row (+ end)
   int owner_of(double x, double y, double z) const;
   void drop_ghosts();
+  double cost_weight(std::uint64_t i) const;
   void decompose();
   bool migrate(bool by_reference_positions);
   void distribute(bool by_reference_positions);

@@ -7,7 +7,10 @@
 #include "common/physics/solver.hpp"
 #include "common/scene/scene.hpp"
 
+#include "sim_util.hpp"
+
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -20,6 +23,22 @@
 #include <vector>
 
 namespace sph::testing {
+
+/// Wall seconds since t0 (for the tests' report lines).
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Flyer of nf layers at +v (z < 0) onto a target of nt layers at rest (z > 0), both lat x lat
+/// particles of spacing dx across.
+inline ParticleStore flyer_on_target(double rho0, int nf, int nt, double v, double dx, int lat) {
+  ParticleStore ps;
+  const double L = lat * dx;
+  add_block(ps, {0, 0, -nf * dx}, {L, L, 0}, dx, rho0, {0, 0, v}, 0, 0);
+  add_block(ps, {0, 0, 0}, {L, L, nt * dx}, dx, rho0, {0, 0, 0}, 1, 0);
+  ps.meta.body_names = {"flyer", "target"};
+  return ps;
+}
 
 /// Scene text: one box body per (name, material) (the shapes are placeholders: the particles
 /// are built in code), then `[physics]` and `[run]` with the given lines, then `extra` (e.g.

@@ -29,19 +29,6 @@ namespace {
 constexpr double kDx = 1.0e-4; // 0.1 mm, h = 1.2 dx
 constexpr int kLat = 10;       // 10 x 10 particles across the periodic box
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-ParticleStore flyer_on_target(double rho0, int nf, int nt, double v) {
-  ParticleStore ps;
-  const double L = kLat * kDx;
-  add_block(ps, {0, 0, -nf * kDx}, {L, L, 0}, kDx, rho0, {0, 0, v}, 0, 0);
-  add_block(ps, {0, 0, 0}, {L, L, nt * kDx}, kDx, rho0, {0, 0, 0}, 1, 0);
-  ps.meta.body_names = {"flyer", "target"};
-  return ps;
-}
-
 /// Every failed particle: S = 0 exactly and p >= 0 (after refresh_output_fields). Returns the
 /// number of failed particles checked.
 std::uint64_t expect_failed_carry_no_stress(Solver& s) {
@@ -85,7 +72,7 @@ SpallRun run_spall(const std::string& p_min) {
                                      "strength = true\nfailure = true\n",
                                      periodic_xy_run(kLat * kDx), extra),
                          "spall");
-  ParticleStore ps = flyer_on_target(m.rho0, kNf, kNt, kV);
+  ParticleStore ps = flyer_on_target(m.rho0, kNf, kNt, kV, kDx, kLat);
   ps.meta.material_names = {"Al2024-T3"};
   Solver s(sc, ps);
   SpallRun r;
@@ -191,7 +178,7 @@ TEST(SolidFailure, JohnsonCookDamageFailsPlasticParticlesWhichThenCarryNoStress)
                   "p_min = 0\njc_D1 = 1e-3\njc_D2 = 0\njc_D3 = 0\njc_D4 = 0\njc_D5 = 0\n"),
       "jc-damage");
   const int nf = 10, nt = 30;
-  ParticleStore ps = flyer_on_target(m.rho0, nf, nt, 300.0);
+  ParticleStore ps = flyer_on_target(m.rho0, nf, nt, 300.0, kDx, kLat);
   ps.meta.material_names = {"Cu-d"};
   Solver s(sc, ps);
   const double c = std::sqrt(m.c0 * m.c0 + 4.0 * m.G / (3.0 * m.rho0));
@@ -226,7 +213,7 @@ TEST(SolidSwitches, OnlyWhatTheSceneAsksForIsStored) {
     Scene sc = parse_scene(solid_scene({{"flyer", "Al2024-T3"}, {"target", "Al2024-T3"}}, phys,
                                        periodic_xy_run(kLat * kDx)),
                            "switches");
-    ParticleStore ps = flyer_on_target(m.rho0, 6, 6, 1000.0);
+    ParticleStore ps = flyer_on_target(m.rho0, 6, 6, 1000.0, kDx, kLat);
     ps.meta.material_names = {"Al2024-T3"};
     Solver s(sc, ps);
     for (int k = 0; k < 5; ++k)

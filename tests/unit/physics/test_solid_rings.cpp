@@ -33,10 +33,6 @@ using namespace sph::testing;
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 /// An annular disc ri <= r <= ro about (cx, 0) in the x-y plane, nl layers thick from z = 0, on a
 /// cubic lattice anchored at its centre.
 void add_ring(ParticleStore& ps, double cx, double ri, double ro, int nl, double dx, double rho0,

@@ -44,10 +44,6 @@ using namespace sph::testing;
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 /// A cylinder of radius R along z over [z0, z0 + n dx) on a cubic lattice centred on the axis.
 void add_cylinder(ParticleStore& ps, double R, double z0, int n, double dx, double rho0, double v,
                   int body) {

@@ -27,20 +27,6 @@ namespace {
 constexpr double kDx = 1.0e-4; // 0.1 mm, h = 1.2 dx
 constexpr int kLat = 10;       // 10 x 10 particles across the box: >= 3 neighbour cells per axis
 
-/// Flyer of nf layers at +v (z < 0) onto a target of nt layers at rest (z > 0).
-ParticleStore flyer_on_target(double rho0, int nf, int nt, double v) {
-  ParticleStore ps;
-  const double L = kLat * kDx;
-  add_block(ps, {0, 0, -nf * kDx}, {L, L, 0}, kDx, rho0, {0, 0, v}, 0, 0);
-  add_block(ps, {0, 0, 0}, {L, L, nt * kDx}, kDx, rho0, {0, 0, 0}, 1, 0);
-  ps.meta.body_names = {"flyer", "target"};
-  return ps;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 } // namespace
 
 TEST(SolidWaves, ElasticLongitudinalWaveSpeed) {
@@ -56,7 +42,7 @@ TEST(SolidWaves, ElasticLongitudinalWaveSpeed) {
       parse_scene(solid_scene({{"flyer", "Al2024-T3"}, {"target", "Al2024-T3"}},
                               "strength = true\nfailure = false\n", periodic_xy_run(kLat * kDx)),
                   "elastic-wave");
-  ParticleStore ps = flyer_on_target(m.rho0, nf, nt, v);
+  ParticleStore ps = flyer_on_target(m.rho0, nf, nt, v, kDx, kLat);
   ps.meta.material_names = {"Al2024-T3"};
   Solver s(sc, ps);
   // Front: where v_z has risen half-way from 0 (ahead) to v/2 (behind).
@@ -101,7 +87,7 @@ TEST(SolidWaves, HugoniotElasticLimitPrecursorThenPlasticWave) {
                               "[materials.Al-epp]\nbase = \"Al2024-T3\"\n"
                               "strength_model = \"elastic-perfectly-plastic\"\n"),
                   "hel");
-  ParticleStore ps = flyer_on_target(m.rho0, nf, nt, v);
+  ParticleStore ps = flyer_on_target(m.rho0, nf, nt, v, kDx, kLat);
   ps.meta.material_names = {"Al-epp"};
   Solver s(sc, ps);
   // Gauges at fixed Lagrangian stations (as a stress gauge in a plate-impact experiment): the
