@@ -353,9 +353,11 @@ Image hole_view(const ParticleStore& ps, const PlateView& pv, const HoleResult& 
   const Positions pos = current_positions(ps);
   const auto& fr3 = pv.frame;
   std::vector<double> A, B, W;
+  // Seen from behind, u points the other way (a mirror image of the front view).
+  const double su = opt.rear ? -1.0 : 1.0;
   for (auto i : pv.main) {
     const Vec3 x{pos.x[i], pos.y[i], pos.z[i]};
-    A.push_back(dot(x, fr3.u));
+    A.push_back(su * dot(x, fr3.u));
     B.push_back(dot(x, fr3.v));
     W.push_back(dot(x, fr3.n));
   }
@@ -365,7 +367,7 @@ Image hole_view(const ParticleStore& ps, const PlateView& pv, const HoleResult& 
   double c0 = 0.5 * (bb[0] + bb[2]), c1 = 0.5 * (bb[1] + bb[3]);
   double half = 0.5 * std::max(bb[2] - bb[0], bb[3] - bb[1]);
   if (hole.found && !hole.profile.empty()) {
-    c0 = hole.centre_uv[0];
+    c0 = su * hole.centre_uv[0];
     c1 = hole.centre_uv[1];
     const double rmax = *std::max_element(hole.profile.begin(), hole.profile.end());
     half = std::min(half, std::max(1.6 * rmax, 12 * pv.s_max));
@@ -378,7 +380,9 @@ Image hole_view(const ParticleStore& ps, const PlateView& pv, const HoleResult& 
   const double scale = pw / (2 * half);
   std::vector<std::size_t> order(pv.main.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](auto x, auto y) { return W[x] < W[y]; });
+  // The face towards the viewer is drawn last.
+  std::sort(order.begin(), order.end(),
+            [&](auto x, auto y) { return opt.rear ? W[x] > W[y] : W[x] < W[y]; });
   double wlo = std::numeric_limits<double>::infinity(), whi = -wlo;
   for (double w : W) {
     wlo = std::min(wlo, w);
@@ -389,8 +393,8 @@ Image hole_view(const ParticleStore& ps, const PlateView& pv, const HoleResult& 
     const double cx = fr.px(A[k]), cy = fr.py(B[k]);
     if (cx < left - 50 || cx > left + pw + 50 || cy < top - 50 || cy > top + ph + 50) continue;
     Rgb c = col.colour(i);
-    if (col.categorical && whi > wlo) { // shade by height: the front is bright
-      const double t = 0.55 + 0.45 * (W[k] - wlo) / (whi - wlo);
+    if (col.categorical && whi > wlo) { // shade by height: the face towards the viewer is bright
+      const double t = 0.55 + 0.45 * (opt.rear ? whi - W[k] : W[k] - wlo) / (whi - wlo);
       c = {static_cast<std::uint8_t>(c.r * t), static_cast<std::uint8_t>(c.g * t),
            static_cast<std::uint8_t>(c.b * t)};
     }
@@ -405,16 +409,17 @@ Image hole_view(const ParticleStore& ps, const PlateView& pv, const HoleResult& 
     for (std::size_t k = 0; k < poly.size(); ++k) {
       const auto& a = poly[k];
       const auto& b = poly[(k + 1) % poly.size()];
-      img.line(fr.px(a[0]), fr.py(a[1]), fr.px(b[0]), fr.py(b[1]), colours::red, 3);
+      img.line(fr.px(su * a[0]), fr.py(a[1]), fr.px(su * b[0]), fr.py(b[1]), colours::red, 3);
     }
   }
   const auto ip = fr3.project(hole.impact_point);
-  const double ix = fr.px(ip[0]), iy = fr.py(ip[1]);
+  const double ix = fr.px(su * ip[0]), iy = fr.py(ip[1]);
   img.line(ix - 10, iy, ix + 10, iy, colours::black, 2);
   img.line(ix, iy - 10, ix, iy + 10, colours::black, 2);
-  fr.axes(img, axis_name(fr3.u) + " (mm)", axis_name(fr3.v) + " (mm)", kMm, false);
+  fr.axes(img, axis_name(su * fr3.u) + " (mm)", axis_name(fr3.v) + " (mm)", kMm, false);
   std::string title =
-      opt.title.empty() ? pv.body + " seen along " + axis_name(-1.0 * fr3.n) : opt.title;
+      opt.title.empty() ? pv.body + " seen along " + axis_name((opt.rear ? 1.0 : -1.0) * fr3.n)
+                        : opt.title;
   img.text(left, 14, title, colours::black, 2);
   char b[200];
   if (hole.found)

@@ -38,10 +38,13 @@ struct HoleViewOptions {
   std::string field = "body";
   int size = 900;
   std::string title;
+  /// Seen from behind (along the plate normal n, not against it): the rear face is drawn on
+  /// top, mirrored so that the picture is what one sees standing behind the plate.
+  bool rear = false;
 };
 
-/// The plate (its largest piece) seen from the front along its normal, with the hole outline
-/// of `hole` and the impact point.
+/// The plate (its largest piece) seen from the front (or with `rear` from behind) along its
+/// normal, with the hole outline of `hole` and the impact point.
 Image hole_view(const ParticleStore& ps, const PlateView& pv, const HoleResult& hole,
                 const HoleViewOptions& opt = {});
 

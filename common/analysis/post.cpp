@@ -203,6 +203,12 @@ std::vector<std::string> post_pictures(const std::string& run_dir, const std::st
     const std::string out = join(out_dir, "hole_" + b + ".png");
     write_png(out, hole_view(last, pv, h, hv));
     written.push_back(out);
+    // The rear face: spall and the exit of a hole show there.
+    hv.rear = true;
+    hv.title = b + " seen from the rear, " + base(last_path);
+    const std::string rear = join(out_dir, "hole_" + b + "_rear.png");
+    write_png(rear, hole_view(last, pv, h, hv));
+    written.push_back(rear);
   }
 
   // Histories.

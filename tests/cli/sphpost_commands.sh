@@ -58,7 +58,7 @@ grep -q 'snap_000001.vtu' "$tmp/vtk/series.pvd" || fail "series.pvd does not lis
 
 # pictures
 expect_rc 0 "picture" "$BIN/sphpost" picture "$tmp/run" -o "$tmp/pic" --field p --width 600
-for f in section_final_p.png section_final_body.png hole_bumper1.png energy.png momentum.png; do
+for f in section_final_p.png section_final_body.png hole_bumper1.png hole_bumper1_rear.png energy.png momentum.png; do
   [[ -s $tmp/pic/$f ]] || fail "picture $f missing"
   head -c 8 "$tmp/pic/$f" | grep -q PNG || fail "$f is not a PNG"
 done

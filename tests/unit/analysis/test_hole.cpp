@@ -1,5 +1,6 @@
 // Hole measurement on plates built with known holes (circle, ellipse, none) at three spacings.
 #include "common/analysis/hole.hpp"
+#include "common/analysis/pictures.hpp"
 #include "common/analysis/synthetic.hpp"
 #include "common/core/columns.hpp"
 #include "common/core/error.hpp"
@@ -161,4 +162,29 @@ TEST(Hole, GapsTheBodyHadFromTheStartAreNotThroughHoles) {
   auto r2 = measure_hole(ps, "bumper", o);
   EXPECT_TRUE(r2.perforated);
   EXPECT_NEAR(r2.outline.area_diameter, 3 * mm, s);
+}
+
+TEST(Hole, RearViewShowsTheRearFaceMirrored) {
+  // A 2 mm plate whose rear layer is missing on the -x half (a rear-face crater there).
+  const double s = 0.5 * mm;
+  auto ps = make_snapshot_store({"projectile", "bumper"});
+  add_lattice_box(ps, 1, {-15 * mm, -15 * mm, -2 * mm}, {15 * mm, 15 * mm, 0}, s, 2700, {0, 0, 0},
+                  [](const Vec3& x) { return !(x[2] < -1.5 * mm && x[0] < 0); });
+  PlateOptions po;
+  po.normal = Vec3{0, 0, 1};
+  PlateView pv = make_plate_view(ps, "bumper", po);
+  HoleResult none;
+  HoleViewOptions hv;
+  hv.size = 400;
+  auto brightness = [](const Image& img, double fx) {
+    const Rgb c = img.get(100 + int(fx * 400), 80 + 100); // panel at (100, 80), 400 wide
+    return int(c.r) + int(c.g) + int(c.b);
+  };
+  const Image front = hole_view(ps, pv, none, hv);
+  EXPECT_EQ(brightness(front, 0.25), brightness(front, 0.75)); // the front face is intact
+  hv.rear = true;
+  const Image rear = hole_view(ps, pv, none, hv);
+  // Seen from behind, +x is on the left: the intact rear face (left) is brighter than the
+  // cratered half (right), whose exposed face lies one layer deeper.
+  EXPECT_GT(brightness(rear, 0.25), brightness(rear, 0.75) + 30);
 }

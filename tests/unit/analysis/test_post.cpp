@@ -120,7 +120,8 @@ TEST(Post, VtkSeriesAndPictures) {
   po.width = 600;
   auto pics = post_pictures((dir / "run").string(), (dir / "pic").string(), po);
   for (const char* f : {"section_snap_000000_speed.png", "section_final_speed.png",
-                        "section_final_body.png", "hole_bumper1.png", "energy.png", "momentum.png"})
+                        "section_final_body.png", "hole_bumper1.png", "hole_bumper1_rear.png",
+                        "energy.png", "momentum.png"})
     EXPECT_TRUE(fs::exists(dir / "pic" / f)) << f;
   for (const auto& p : pics)
     EXPECT_GT(fs::file_size(p), 1000u) << p;
