@@ -138,8 +138,48 @@ template <bool PER> inline void min_image(const PairConsts& K, double& dx, doubl
   }
 }
 
-// The fused pass: velocity gradient, continuity, momentum, energy sum B, XSPH.
-template <bool STR, bool AS, bool PER, bool IFC, bool XS, bool VH>
+// Randles-Libersky normalisation of the velocity gradient (physics.md): L_i M_i^-1 with
+// M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij, which makes L exact for a linear velocity
+// field wherever the neighbourhood spans three dimensions, free surfaces included. Guard: where
+// M_i is singular or ill-conditioned (a few neighbours, a sheet or a string of particles:
+// ||M|| ||M^-1|| (Frobenius) above kCorrMaxCond, where 3 is a full sphere and about 3.7 a flat
+// face, an edge or a corner) the plain L is kept. Returns whether L was corrected.
+constexpr double kCorrMaxCond = 12.0;
+inline bool correct_gradient(double (&L)[3][3], const double (&M)[3][3]) {
+  const double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1];
+  const double c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2];
+  const double c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
+  const double det = M[0][0] * c00 + M[0][1] * c01 + M[0][2] * c02;
+  double nM = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      nM += M[a][b] * M[a][b];
+  if (!(det > 1e-12 * nM * std::sqrt(nM))) return false;
+  const double id = 1.0 / det;
+  const double Mi[3][3] = {{c00 * id, (M[0][2] * M[2][1] - M[0][1] * M[2][2]) * id,
+                            (M[0][1] * M[1][2] - M[0][2] * M[1][1]) * id},
+                           {c01 * id, (M[0][0] * M[2][2] - M[0][2] * M[2][0]) * id,
+                            (M[0][2] * M[1][0] - M[0][0] * M[1][2]) * id},
+                           {c02 * id, (M[0][1] * M[2][0] - M[0][0] * M[2][1]) * id,
+                            (M[0][0] * M[1][1] - M[0][1] * M[1][0]) * id}};
+  double nI = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      nI += Mi[a][b] * Mi[a][b];
+  if (!(nM * nI <= kCorrMaxCond * kCorrMaxCond)) return false;
+  double C[3][3];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      C[a][b] = L[a][0] * Mi[0][b] + L[a][1] * Mi[1][b] + L[a][2] * Mi[2][b];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      L[a][b] = C[a][b];
+  return true;
+}
+
+// The fused pass: velocity gradient, continuity, momentum, energy sum B, XSPH; with CORR (only
+// instantiated with STR) the velocity gradient driving the stress rate is normalised.
+template <bool STR, bool AS, bool PER, bool IFC, bool XS, bool VH, bool CORR = false>
 std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid& g,
                          const std::vector<MaterialParams>& mats) {
   const std::uint64_t* off = g.offsets();
@@ -165,6 +205,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
     double L00 = 0, L01 = 0, L02 = 0, L10 = 0, L11 = 0, L12 = 0, L20 = 0, L21 = 0, L22 = 0;
     double divv = 0;
     double ax = 0, ay = 0, az = 0, B = 0, mumax = 0, xsx = 0, xsy = 0, xsz = 0;
+    double M00 = 0, M01 = 0, M02 = 0, M10 = 0, M11 = 0, M12 = 0, M20 = 0, M21 = 0, M22 = 0;
     for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
       const std::uint32_t j = idx[k];
       double dx = xi - P.x[j], dy = yi - P.y[j], dz = zi - P.z[j];
@@ -190,6 +231,17 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
         L20 -= Vj * vijz * gx;
         L21 -= Vj * vijz * gy;
         L22 -= Vj * vijz * gz;
+        if constexpr (CORR) {
+          M00 -= Vj * dx * gx;
+          M01 -= Vj * dx * gy;
+          M02 -= Vj * dx * gz;
+          M10 -= Vj * dy * gx;
+          M11 -= Vj * dy * gy;
+          M12 -= Vj * dy * gz;
+          M20 -= Vj * dz * gx;
+          M21 -= Vj * dz * gy;
+          M22 -= Vj * dz * gz;
+        }
       } else {
         divv -= Vj * (vijx * gx + vijy * gy + vijz * gz);
       }
@@ -224,7 +276,14 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
     }
     if constexpr (STR) {
       const MaterialParams& mp = mats[P.mat[i]];
-      const Mat3 L = {{{L00, L01, L02}, {L10, L11, L12}, {L20, L21, L22}}};
+      double Lc[3][3] = {{L00, L01, L02}, {L10, L11, L12}, {L20, L21, L22}};
+      if constexpr (CORR) {
+        const double M[3][3] = {{M00, M01, M02}, {M10, M11, M12}, {M20, M21, M22}};
+        correct_gradient(Lc, M);
+      }
+      const Mat3 L = {{{Lc[0][0], Lc[0][1], Lc[0][2]},
+                       {Lc[1][0], Lc[1][1], Lc[1][2]},
+                       {Lc[2][0], Lc[2][1], Lc[2][2]}}};
       const double G = P.failed && P.failed[i] ? 0.0 : shear_modulus(mp.strength, P.T[i]);
       SymTensor3 S{P.Sp[0][i], P.Sp[1][i], P.Sp[2][i], P.Sp[3][i], P.Sp[4][i], P.Sp[5][i]};
       SymTensor3 d;
@@ -287,7 +346,7 @@ using EnergyFn = void (*)(const Solver::Ptrs&, const PairConsts&, const Neighbou
 
 template <int Bits> ForceFn force_entry() {
   return &force_loop<bool(Bits & 1), bool(Bits & 2), bool(Bits & 4), bool(Bits & 8),
-                     bool(Bits & 16), bool(Bits & 32)>;
+                     bool(Bits & 16), bool(Bits & 32), bool(Bits & 64) && bool(Bits & 1)>;
 }
 template <int Bits> EnergyFn energy_entry() {
   return &energy_loop<bool(Bits & 1), bool(Bits & 2), bool(Bits & 4), bool(Bits & 8),
@@ -319,11 +378,12 @@ MaterialParams make_material_params(const Material& m, const PhysicsSpec& ph) {
 
 namespace {
 /// The effect set of a scene as the index of its pair-loop instantiation (bit order of
-/// force_entry).
+/// force_entry; the energy loop does not depend on bit 6, the gradient correction).
 int effect_bits(const Scene& sc, const PeriodicBox& box, bool pressure_only) {
   return int(sc.physics.strength) | int(sc.physics.artificial_stress.has_value()) << 1 |
          int(box.any()) << 2 | int(pressure_only) << 3 | int(sc.physics.xsph.has_value()) << 4 |
-         int(sc.physics.variable_h) << 5;
+         int(sc.physics.variable_h) << 5 |
+         int(sc.physics.strength && sc.physics.velocity_gradient_correction) << 6;
 }
 } // namespace
 
@@ -336,9 +396,6 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
   n_own_ = ps_.size();
   next_id0_ = ps_.next_id();
   compatible_ = scene_.run.energy_update == "compatible";
-  if (scene_.physics.velocity_gradient_correction)
-    throw InputError("physics.velocity_gradient_correction = true: the Randles-Libersky "
-                     "correction is not implemented yet; remove the key or set it to false");
   const char* need[] = {col::x,  col::y,    col::z,   col::vx, col::vy,
                         col::vz, col::mass, col::rho, col::h};
   for (const char* c : need)
@@ -820,7 +877,7 @@ void Solver::force_pass() {
   K.bulk = bulk_.data();
   K.nb = int(ps_.meta.body_names.size());
 
-  static const auto ftab = force_table(std::make_integer_sequence<int, 64>{});
+  static const auto ftab = force_table(std::make_integer_sequence<int, 128>{});
   static const auto etab = energy_table(std::make_integer_sequence<int, 64>{});
   const int fx = effect_bits(scene_, box_, any_pressure_only_);
   if (compatible_) { // keep the previous accelerations for the energy sums D
@@ -831,7 +888,7 @@ void Solver::force_pass() {
   pair_evals_ += ftab[fx](P, K, grid_, mats_);
   if (compatible_) {
     refresh_ghosts(3);
-    etab[fx](P, K, grid_);
+    etab[fx & 63](P, K, grid_);
   }
   check_finite_rates();
 }
@@ -912,6 +969,11 @@ void Solver::compute_dt() {
   }
   limiter_ = why == 0 ? "cfl" : "acceleration";
   if (lim_id != kNoId) limiter_ += " #" + std::to_string(lim_id);
+  // run.dt_initial caps the first step (a gentle start for a violent initial state).
+  if (step_ == 0 && scene_.run.dt_initial && *scene_.run.dt_initial < dt_) {
+    dt_ = *scene_.run.dt_initial;
+    limiter_ = "dt_initial";
+  }
   if (!(dt_ >= scene_.run.dt_floor)) { // every rank stops; the one holding the particle names it
     std::ostringstream o;
     o << "time step " << dt_ << " s fell below run.dt_floor = " << scene_.run.dt_floor

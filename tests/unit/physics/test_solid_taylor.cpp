@@ -73,13 +73,14 @@ struct TaylorResult {
   std::uint64_t n = 0;
 };
 
-TaylorResult run_taylor(int n_diam) {
+TaylorResult run_taylor(int n_diam, bool correct = std::getenv("SPH_TAYLOR_CORR") != nullptr) {
   const Material& m = library_material("OFHC-Cu", "m");
   const double dx = kD0 / n_diam;
   const int nz = int(std::lround(kL0 / dx));
   Scene sc = parse_scene(solid_scene({{"rod", "OFHC-Cu"}, {"mirror", "OFHC-Cu"}},
                                      "strength = true\nfailure = false\n"
-                                     "artificial_viscosity = { alpha = 0.5, beta = 0.5 }\n",
+                                     "artificial_viscosity = { alpha = 0.5, beta = 0.5 }\n" +
+                                         std::string(correct ? "velocity_gradient_correction = true\n" : ""),
                                      "end_time = 1\n"),
                          "taylor");
   ParticleStore ps;

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -282,4 +284,30 @@ shape = { type = "box", min = [0.01, -0.001, -0.001], max = [0.012, 0.001, 0.001
   EXPECT_GT(a.diagnostics().e_int, 0.0); // the impact happened
   EXPECT_EQ(a.time(), b.time());
   expect_same_state(a.particles(), b.particles());
+}
+
+TEST(Solver, DtInitialCapsOnlyTheFirstStep) {
+  auto run = [](const std::string& extra) {
+    Scene sc = parse_scene(base_scene("strength = true\nfailure = false\n",
+                                      "end_time = 1\nquiet_skipping = false\n" + extra),
+                           "test");
+    Solver s(sc, two_slabs(1e-4, 4, 4, 200.0));
+    s.step();
+    const double dt1 = s.last_dt();
+    const std::string lim1 = s.dt_limiter();
+    s.step();
+    return std::make_tuple(dt1, lim1, s.last_dt());
+  };
+  const auto [free1, free_lim, free2] = run("");
+  const auto [cap1, cap_lim, cap2] = run("dt_initial = \"1e-12 s\"\n");
+  EXPECT_GT(free1, 1e-10); // the CFL step of 0.1 mm aluminium is some nanoseconds
+  EXPECT_EQ(cap1, 1e-12);
+  EXPECT_EQ(cap_lim, "dt_initial");
+  EXPECT_NE(free_lim, "dt_initial");
+  EXPECT_GT(cap2, 100 * cap1); // later steps are back on the CFL limit
+  EXPECT_NEAR(cap2, free2, 0.05 * free2);
+  // Larger than the CFL step: no effect.
+  const auto [big1, big_lim, big2] = run("dt_initial = \"1 s\"\n");
+  EXPECT_EQ(big1, free1);
+  (void)big_lim, (void)big2;
 }
