@@ -137,6 +137,9 @@ int Solver::owner_of(double x, double y, double z) const {
 }
 
 void Solver::drop_ghosts() {
+  mirror_src_.clear();
+  mirror_mask_.clear();
+  mirror_from_ = n_own_;
   if (ps_.size() == n_own_) return;
   const std::uint64_t next = ps_.next_id();
   ps_.resize(n_own_);
@@ -303,7 +306,10 @@ void Solver::make_ghosts(double cutoff) {
 }
 
 void Solver::refresh_ghosts(int round) {
-  if (!comm_.distributed()) return;
+  if (!comm_.distributed()) {
+    refresh_mirrors(round);
+    return;
+  }
   Ptrs& P = *p_;
   struct Field {
     char* base;
@@ -356,6 +362,7 @@ void Solver::refresh_ghosts(int round) {
       in += k * x.size;
     }
   }
+  refresh_mirrors(round);
 }
 
 ParticleStore Solver::gather(const ParticleStore* local) const {

@@ -89,9 +89,9 @@ void write_output(Solver& s, const std::string& path) {
   s.refresh_output_fields();
   ps.meta.time = s.time();
   ps.meta.step = s.step_count();
-  if (!s.comm().distributed()) {
+  if (!s.comm().distributed() && ps.size() == s.owned_count()) {
     write_particles(path, ps, kWrite);
-  } else { // gathered onto rank 0, which writes
+  } else { // gathered onto rank 0 (or, on one process, without its mirror images), which writes // gathered onto rank 0, which writes
     ParticleStore all = s.gather();
     if (s.comm().rank() == 0) write_particles(path, all, kWrite);
   }
@@ -192,7 +192,7 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
     for (std::size_t b = 0; b < retired.size(); ++b)
       if (retired[b]) A["run.retired." + solver.particles().meta.body_names[b]] = 1;
     flush_csv();
-    if (comm.distributed()) {
+    if (comm.distributed() || solver.particles().size() != solver.owned_count()) {
       ParticleStore all = solver.gather();
       if (root) write_particles(ckpt, all, kWrite | kCheckpoint);
     } else {
@@ -233,6 +233,8 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
           mine.keep(own);
           write_particles(opt.out_dir + "/failed_state_rank" + std::to_string(comm.rank()) + ".h5",
                           mine, kWrite);
+        } else if (solver.particles().size() != solver.owned_count()) {
+          write_particles(opt.out_dir + "/failed_state.h5", solver.gather(), kWrite);
         } else {
           write_particles(opt.out_dir + "/failed_state.h5", solver.particles(), kWrite);
         }
@@ -265,6 +267,8 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
         ParticleStore all = solver.gather();
         if (root) v = opt.stop_metric(all);
         comm.broadcast(&v, sizeof v);
+      } else if (solver.particles().size() != solver.owned_count()) {
+        v = opt.stop_metric(solver.gather()); // without the mirror images
       } else {
         v = opt.stop_metric(solver.particles());
       }

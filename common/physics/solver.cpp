@@ -410,6 +410,9 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
       (scene_.run.periodic[0] || scene_.run.periodic[1] || scene_.run.periodic[2]))
     throw InputError("run.periodic: periodic axes are not supported on several MPI ranks yet; "
                      "run this scene on one rank");
+  if (comm_.distributed() && scene_.run.any_symmetry())
+    throw InputError("run.symmetry: symmetry planes are not supported on several MPI ranks yet; "
+                     "run this scene on one rank");
 
   // Materials of the file, resolved through the scene (which may override values).
   for (const auto& name : ps_.meta.material_names) {
@@ -490,6 +493,7 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
   bind();
 
   const bool restart = ps_.meta.attrs.count("solver.restart") != 0;
+  if (!restart) check_symmetry_side();
   if (restart) {
     auto& A = ps_.meta.attrs;
     time_ = ps_.meta.time;
@@ -519,6 +523,7 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     skip_.assign(p_->nt, 0);
     for (std::uint64_t i = 0; i < p_->nt; ++i)
       skip_[i] = dormant_[p_->body[i]];
+    make_mirrors(cutoff);
     grid_.build(p_->xr, p_->yr, p_->zr, p_->nt, cutoff, box_, dom_lo_.data(), skip_.data(), p_->id,
                 p_->n);
     initialised_ = true;
@@ -720,6 +725,7 @@ void Solver::rebuild() {
         }
       }
     }
+  reflect_crossed();
   remove_outside();
   n_global_ = comm_.sum(std::uint64_t(p_->n));
   if (n_global_ == 0) throw RuntimeFailure("every particle has left the domain");
@@ -737,6 +743,7 @@ void Solver::rebuild() {
   std::memcpy(p_->zr, p_->z, p_->n * sizeof(double));
   update_dormancy();
   if (comm_.distributed()) make_ghosts(cutoff);
+  make_mirrors(cutoff);
   grid_.build(p_->x, p_->y, p_->z, p_->nt, cutoff, box_, dom_lo_.data(),
               skip_.empty() ? nullptr : skip_.data(), p_->id, p_->n);
 }

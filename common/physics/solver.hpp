@@ -151,6 +151,17 @@ private:
   void refresh_ghosts(int round);
   void sort_owned(const double* x, const double* y, const double* z, double cutoff);
 
+  // Symmetry planes (symmetry.cpp): mirror images of the owned particles within the list
+  // cutoff of the planes (and of their intersections), appended after any MPI ghosts, their
+  // state the reflection of their source row's, refreshed with the ghosts.
+  std::uint64_t mirror_from_ = 0;          ///< first mirror row
+  std::vector<std::uint32_t> mirror_src_;  ///< per mirror row: its source (owned) row
+  std::vector<std::uint8_t> mirror_mask_;  ///< per mirror row: reflected axes (bit a = axis a)
+  void check_symmetry_side() const;
+  void reflect_crossed();
+  void make_mirrors(double cutoff);
+  void refresh_mirrors(int round);
+
 public:
   /// Number of bodies currently dormant (for tests and the progress line).
   int dormant_bodies() const;

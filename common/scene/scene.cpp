@@ -177,6 +177,13 @@ std::string Scene::resolved_toml() const {
   o << "periodic = " << strings(axes) << "\n";
   o << "periodic_min = " << vec(run.periodic_min) << "\n";
   o << "periodic_max = " << vec(run.periodic_max) << "\n";
+  {
+    std::vector<std::string> sym;
+    for (int k = 0; k < 3; ++k)
+      if (run.symmetry[k]) sym.push_back(std::string(1, static_cast<char>('x' + k)));
+    o << "symmetry = " << strings(sym) << "\n";
+    o << "symmetry_point = " << vec(run.symmetry_point) << "\n";
+  }
   o << "domain_margin = " << num(run.domain_margin) << "\n";
   o << "quiet_skipping = " << boolean(run.quiet_skipping) << "\n";
   o << "integrator = " << quote(run.integrator) << "\n";

@@ -116,6 +116,11 @@ struct RunSpec {
   double checkpoint_wall = 600;     ///< s of wall time between checkpoints
   std::array<bool, 3> periodic{false, false, false};
   Vec3 periodic_min{}, periodic_max{}; ///< periodic box along periodic axes
+  /// Symmetry planes: the model is the part on the + side of the plane through
+  /// symmetry_point normal to each axis named; mirror images stand in for the rest.
+  std::array<bool, 3> symmetry{false, false, false};
+  Vec3 symmetry_point{};
+  bool any_symmetry() const { return symmetry[0] || symmetry[1] || symmetry[2]; }
   double domain_margin = 0.5;          ///< m: particles beyond bbox(initial) + margin are removed
   bool quiet_skipping = true;          ///< skip quiet particles (bit-identical results)
   std::string integrator = "leapfrog";

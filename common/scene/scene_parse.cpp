@@ -59,6 +59,8 @@ const Keys kRunKeys = {"end_time",
                        "periodic",
                        "periodic_min",
                        "periodic_max",
+                       "symmetry",
+                       "symmetry_point",
                        "domain_margin",
                        "quiet_skipping",
                        "integrator",
@@ -624,20 +626,29 @@ private:
         r.quantity_or("checkpoint_interval", dim::time, run.checkpoint_interval, kNonNegative);
     run.checkpoint_wall =
         r.quantity_or("checkpoint_wall", dim::time, run.checkpoint_wall, kPositive);
-    bool any_periodic = false;
-    if (const toml::node* pn = r.get("periodic")) {
-      const toml::array* a = pn->as_array();
-      if (!a) type_error(*pn, r.key("periodic"), "an array of axes such as [\"x\", \"z\"]");
-      for (size_t i = 0; i < a->size(); ++i) {
-        std::string ax =
-            read_choice(*a->get(i), r.key("periodic") + "[" + std::to_string(i) + "]", kAxes);
-        int k = ax[0] - 'x';
-        if (run.periodic[k])
-          fail(pn, "key '" + r.key("periodic") + "' = " + show(*pn) + ": axis " + ax + " twice");
-        run.periodic[k] = true;
-        any_periodic = true;
+    // An array of distinct axes ("x", "y", "z") into `flags`; whether any was named.
+    auto read_axes = [&](const char* key, std::array<bool, 3>& flags) {
+      bool any = false;
+      if (const toml::node* pn = r.get(key)) {
+        const toml::array* a = pn->as_array();
+        if (!a) type_error(*pn, r.key(key), "an array of axes such as [\"x\", \"z\"]");
+        for (size_t i = 0; i < a->size(); ++i) {
+          std::string ax = read_choice(*a->get(i), r.key(key) + "[" + std::to_string(i) + "]", kAxes);
+          int k = ax[0] - 'x';
+          if (flags[k]) fail(pn, "key '" + r.key(key) + "' = " + show(*pn) + ": axis " + ax + " twice");
+          flags[k] = true;
+          any = true;
+        }
       }
-    }
+      return any;
+    };
+    const bool any_periodic = read_axes("periodic", run.periodic);
+    read_axes("symmetry", run.symmetry);
+    for (int k = 0; k < 3; ++k)
+      if (run.symmetry[k] && run.periodic[k])
+        fail(r.get("symmetry"), "key '" + r.key("symmetry") + "' = " + show(*r.get("symmetry")) +
+                                    ": axis " + kAxes[k] + " is also periodic (run.periodic)");
+    if (auto v = r.vec3("symmetry_point", dim::length)) run.symmetry_point = *v;
     if (any_periodic) {
       run.periodic_min = req_vec3(r, "periodic_min", dim::length);
       run.periodic_max = req_vec3(r, "periodic_max", dim::length);

@@ -73,21 +73,33 @@ struct TaylorResult {
   std::uint64_t n = 0;
 };
 
-TaylorResult run_taylor(int n_diam, bool correct = std::getenv("SPH_TAYLOR_CORR") != nullptr) {
+/// The rod on the wall, either as the rod meeting its mirror rod (`planes` false) or as one
+/// eighth of that, the quarter rod x, y > 0 above the wall, with symmetry planes x = 0, y = 0
+/// (the rod's own symmetry) and z = 0 (the wall).
+TaylorResult run_taylor(int n_diam, bool planes = true) {
   const Material& m = library_material("OFHC-Cu", "m");
   const double dx = kD0 / n_diam;
   const int nz = int(std::lround(kL0 / dx));
-  Scene sc = parse_scene(solid_scene({{"rod", "OFHC-Cu"}, {"mirror", "OFHC-Cu"}},
-                                     "strength = true\nfailure = false\n"
-                                     "artificial_viscosity = { alpha = 0.5, beta = 0.5 }\n" +
-                                         std::string(correct ? "velocity_gradient_correction = true\n" : ""),
-                                     "end_time = 1\n"),
-                         "taylor");
+  const std::string physics = "strength = true\nfailure = false\n"
+                              "artificial_viscosity = { alpha = 0.5, beta = 0.5 }\n";
   ParticleStore ps;
   add_cylinder(ps, 0.5 * kD0, 0.0, nz, dx, m.rho0, -kV0, 0);
-  add_cylinder(ps, 0.5 * kD0, -nz * dx, nz, dx, m.rho0, kV0, 1);
-  ps.meta.body_names = {"rod", "mirror"};
+  std::string run = "end_time = 1\n";
+  if (planes) {
+    std::vector<std::uint8_t> keep(ps.size());
+    for (std::uint64_t i = 0; i < ps.size(); ++i)
+      keep[i] = ps.f64(col::x)[i] > 0 && ps.f64(col::y)[i] > 0;
+    ps.keep(keep);
+    ps.meta.body_names = {"rod"};
+    run += "symmetry = [\"x\", \"y\", \"z\"]\n";
+  } else {
+    add_cylinder(ps, 0.5 * kD0, -nz * dx, nz, dx, m.rho0, kV0, 1);
+    ps.meta.body_names = {"rod", "mirror"};
+  }
   ps.meta.material_names = {"OFHC-Cu"};
+  std::vector<std::pair<std::string, std::string>> bodies = {{"rod", "OFHC-Cu"}};
+  if (!planes) bodies.push_back({"mirror", "OFHC-Cu"});
+  Scene sc = parse_scene(solid_scene(bodies, physics, run), "taylor");
   Solver s(sc, ps);
   TaylorResult r;
   r.n = ps.size();
@@ -119,6 +131,7 @@ TaylorResult run_taylor(int n_diam, bool correct = std::getenv("SPH_TAYLOR_CORR"
     r.max_eps = std::max(r.max_eps, ep[i]);
     if (z0[i] < dx) rmax = std::max(rmax, std::hypot(x[i], y[i])); // the layer on the wall
   }
+  if (planes) r.n *= 8; // the particles of the whole problem (rod and mirror)
   // Particle centres sit dx/2 inside the surfaces.
   r.Lf = zmax + 0.5 * dx;
   r.Rf = rmax + 0.5 * dx;
@@ -127,7 +140,7 @@ TaylorResult run_taylor(int n_diam, bool correct = std::getenv("SPH_TAYLOR_CORR"
 }
 
 void report(const char* what, int nd, const TaylorResult& r, double seconds) {
-  std::printf("[solid] Taylor %s, OFHC Cu 210 m/s, D0/dx = %d (%llu particles with the mirror): "
+  std::printf("[solid] Taylor %s, OFHC Cu 210 m/s, D0/dx = %d (%llu particles rod and mirror): "
               "L_f = %.2f mm vs %.2f mm (%+.1f %%), L_f/L0 = %.3f vs %.3f; footprint radius R_f = "
               "%.2f mm vs %.2f mm (%+.1f %%); max eps_p %.2f; stopped at %.1f us; %lld steps, "
               "%.1f s\n",
@@ -150,6 +163,23 @@ TEST(SolidTaylor, OfhcCopperRodCoarseAgainstWilkinsGuinan1973) {
   EXPECT_GT(r.Rf / kRfExp, 0.75);
   EXPECT_LT(r.Rf / kRfExp, 1.0);
   EXPECT_GT(r.max_eps, 0.5); // the foot flowed plastically
+}
+
+TEST(SolidTaylor, SymmetryPlanesGiveTheMirrorRodResultAtAnEighthOfTheParticles) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const TaylorResult full = run_taylor(8, false);
+  report("mirror rod", 8, full, seconds_since(t0));
+  const auto t1 = std::chrono::steady_clock::now();
+  const TaylorResult eighth = run_taylor(8, true);
+  report("1/8 with planes", 8, eighth, seconds_since(t1));
+  ASSERT_GT(full.t_stop, 0.0);
+  ASSERT_GT(eighth.t_stop, 0.0);
+  EXPECT_EQ(full.n, eighth.n);
+  // The same problem: equal up to round-off grown over the run's ~1200 steps.
+  EXPECT_NEAR(eighth.Lf, full.Lf, 1e-3 * full.Lf);
+  EXPECT_NEAR(eighth.Rf, full.Rf, 1e-3 * full.Rf);
+  EXPECT_NEAR(eighth.max_eps, full.max_eps, 1e-2 * full.max_eps);
+  EXPECT_NEAR(double(eighth.steps), double(full.steps), 2.0);
 }
 
 TEST(SolidTaylorLong, OfhcCopperRodMatchesWilkinsGuinan1973) {

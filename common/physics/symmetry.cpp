@@ -1,0 +1,190 @@
+// Symmetry planes (run.symmetry): the model is the part of a mirror-symmetric problem on the +
+// side of planes normal to x, y and/or z through run.symmetry_point. Each owned particle within
+// the list cutoff of a plane (or of two or three planes together) gets a mirror image per plane
+// combination, appended after the owned rows (and any MPI ghosts) at every list rebuild. An
+// image carries its source's state reflected: position mirrored, the velocity and acceleration
+// components along a reflected axis negated, the stress-like tensors' off-diagonal components
+// that mix a reflected and an unreflected axis negated; scalars copied. The pair loops then see
+// the complete neighbourhood, so the plane carries no shear and no normal motion in the mean: a
+// frictionless rigid wall or the mid-plane of a symmetric impact. docs/solver.md.
+#include "common/core/columns.hpp"
+#include "common/core/error.hpp"
+#include "common/physics/solver.hpp"
+#include "common/physics/solver_ptrs.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace sph {
+
+namespace {
+int symmetry_mask(const RunSpec& r) {
+  return int(r.symmetry[0]) | int(r.symmetry[1]) << 1 | int(r.symmetry[2]) << 2;
+}
+// Tensor components in the order xx, yy, zz, xy, xz, yz: the axes each one mixes.
+constexpr int kTa[6] = {0, 1, 2, 0, 0, 1}, kTb[6] = {0, 1, 2, 1, 2, 2};
+} // namespace
+
+// Particles must start on the model's side, at least a quarter spacing off each plane (a
+// particle on a plane would sit on its own image).
+void Solver::check_symmetry_side() const {
+  const int sm = symmetry_mask(scene_.run);
+  if (!sm) return;
+  const Ptrs& P = *p_;
+  const double* c[3] = {P.x, P.y, P.z};
+  for (int a = 0; a < 3; ++a) {
+    if (!(sm >> a & 1)) continue;
+    const double p0 = scene_.run.symmetry_point[a];
+    for (std::uint64_t i = 0; i < P.n; ++i)
+      if (!(c[a][i] - p0 >= 0.25 * P.sp[i])) {
+        std::ostringstream o;
+        o << "particle " << P.id[i] << " of body '" << ps_.meta.body_names[P.body[i]]
+          << "' lies at " << char('x' + a) << " = " << c[a][i] << " m, not on the model's side "
+          << "of the symmetry plane " << char('x' + a) << " = " << p0
+          << " m (run.symmetry, run.symmetry_point): the particles must lie at "
+          << char('x' + a) << " >= " << p0
+          << " + a quarter spacing (a lattice offset by half a spacing from the plane)";
+        throw InputError(o.str());
+      }
+  }
+}
+
+// A particle that has drifted through a plane is put back as its own image (the mirrored
+// motion of its image on the other side, which by symmetry is what crossed into the model).
+void Solver::reflect_crossed() {
+  const int sm = symmetry_mask(scene_.run);
+  if (!sm) return;
+  Ptrs& P = *p_;
+  double* c[3] = {P.x, P.y, P.z};
+  double* v[3] = {P.vx, P.vy, P.vz};
+  for (int a = 0; a < 3; ++a) {
+    if (!(sm >> a & 1)) continue;
+    const double p0 = scene_.run.symmetry_point[a];
+    for (std::uint64_t i = 0; i < P.n; ++i)
+      if (c[a][i] < p0) {
+        c[a][i] = 2.0 * p0 - c[a][i];
+        v[a][i] = -v[a][i];
+        if (P.S[0]) // the deviatoric stress is reflected with the particle
+          for (int t = 3; t < 6; ++t)
+            if ((kTa[t] == a) != (kTb[t] == a)) P.S[t][i] = -P.S[t][i];
+      }
+  }
+}
+
+void Solver::make_mirrors(double cutoff) {
+  mirror_src_.clear();
+  mirror_mask_.clear();
+  mirror_from_ = ps_.size();
+  const int sm = symmetry_mask(scene_.run);
+  if (!sm) return;
+  {
+    const Ptrs& P = *p_;
+    const double* c[3] = {P.xr, P.yr, P.zr};
+    const double c2 = cutoff * cutoff;
+    const auto& p0 = scene_.run.symmetry_point;
+    for (std::uint64_t i = 0; i < P.n; ++i) {
+      if (!skip_.empty() && skip_[i]) continue; // dormant: in no list
+      for (int m = 1; m < 8; ++m) {
+        if (m & ~sm) continue;
+        double d2 = 0;
+        for (int a = 0; a < 3; ++a)
+          if (m >> a & 1) {
+            const double d = c[a][i] - p0[a];
+            d2 += d * d;
+          }
+        if (d2 < c2) {
+          mirror_src_.push_back(std::uint32_t(i));
+          mirror_mask_.push_back(std::uint8_t(m));
+        }
+      }
+    }
+  }
+  const std::uint64_t n0 = ps_.size(), k = mirror_src_.size();
+  if (k == 0) return;
+  const std::uint64_t next = ps_.next_id();
+  ps_.resize(n0 + k);
+  ps_.set_next_id(next);
+  bind();
+  Ptrs& P = *p_;
+  std::uint64_t* id = ps_.u64(col::id);
+  const auto& p0 = scene_.run.symmetry_point;
+  for (std::uint64_t g = 0; g < k; ++g) {
+    const std::uint64_t r = n0 + g, s = mirror_src_[g];
+    const int m = mirror_mask_[g];
+    id[r] = id[s] | std::uint64_t(m) << 61; // unique, and fixed by the source: a stable order
+    P.body[r] = P.body[s];
+    P.mat[r] = P.mat[s];
+    P.m[r] = P.m[s];
+    P.sp[r] = P.sp[s];
+    double* c[6] = {P.x, P.y, P.z, P.xr, P.yr, P.zr};
+    for (int q = 0; q < 6; ++q) {
+      const int a = q % 3;
+      c[q][r] = m >> a & 1 ? 2.0 * p0[a] - c[q][s] : c[q][s];
+    }
+  }
+  if (!skip_.empty()) skip_.resize(P.nt, 0);
+}
+
+void Solver::refresh_mirrors(int round) {
+  const std::uint64_t k = mirror_src_.size();
+  if (k == 0) return;
+  Ptrs& P = *p_;
+  const std::uint64_t n0 = mirror_from_;
+  const std::uint32_t* src = mirror_src_.data();
+  const std::uint8_t* mask = mirror_mask_.data();
+  auto copy = [&](double* f) {
+    if (!f) return;
+#pragma omp parallel for schedule(static)
+    for (std::uint64_t g = 0; g < k; ++g)
+      f[n0 + g] = f[src[g]];
+  };
+  // A vector field: component a negated (pos = false) or mirrored about the plane (pos = true).
+  auto vec = [&](double* f, int a, bool pos) {
+    if (!f) return;
+    const double p2 = 2.0 * scene_.run.symmetry_point[a];
+#pragma omp parallel for schedule(static)
+    for (std::uint64_t g = 0; g < k; ++g) {
+      const double v = f[src[g]];
+      f[n0 + g] = mask[g] >> a & 1 ? (pos ? p2 - v : -v) : v;
+    }
+  };
+  auto tensor = [&](double* const* f) {
+    for (int t = 0; t < 6; ++t) {
+      double* ft = f[t];
+      if (!ft) continue;
+      const int a = kTa[t], b = kTb[t];
+#pragma omp parallel for schedule(static)
+      for (std::uint64_t g = 0; g < k; ++g) {
+        const int m = mask[g];
+        const bool flip = ((m >> a) ^ (m >> b)) & 1;
+        ft[n0 + g] = flip ? -ft[src[g]] : ft[src[g]];
+      }
+    }
+  };
+  if (round == 1) {
+    double* pos[3] = {P.x, P.y, P.z};
+    double* vel[3] = {P.vx, P.vy, P.vz};
+    double* velp[3] = {P.vpx, P.vpy, P.vpz};
+    for (int a = 0; a < 3; ++a) {
+      vec(pos[a], a, true);
+      vec(vel[a], a, false);
+      vec(velp[a], a, false);
+    }
+    copy(P.hp), copy(P.rhop);
+    for (std::uint64_t g = 0; g < k; ++g)
+      P.disturbed[n0 + g] = P.disturbed[src[g]];
+  } else if (round == 2) {
+    copy(P.cs), copy(P.Pr), copy(P.wdp);
+    tensor(P.Sr);
+    tensor(P.R);
+  } else {
+    double* acc[3] = {P.ax, P.ay, P.az};
+    double* acco[3] = {P.aox, P.aoy, P.aoz};
+    for (int a = 0; a < 3; ++a) {
+      vec(acc[a], a, false);
+      vec(acco[a], a, false);
+    }
+  }
+}
+
+} // namespace sph
