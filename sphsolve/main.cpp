@@ -1,5 +1,6 @@
 // sphsolve: integrates a particle file from foamgen under the scene's physics.
 #include "common/analysis/metrics.hpp"
+#include "common/analysis/unfold.hpp"
 #include "common/cli/cli.hpp"
 #include "common/core/error.hpp"
 #include "common/parallel/comm.hpp"
@@ -36,7 +37,10 @@ int main(int argc, char** argv) {
     if (scene.run.stop) {
       const std::string body = scene.run.stop->body;
       opt.stop_metric = [body, &scene](const sph::ParticleStore& ps) {
-        sph::HoleResult h = sph::scene_hole(ps, scene, body); // as sphpost measures it
+        // as sphpost measures it: on the whole problem when the scene has symmetry planes
+        sph::HoleResult h = scene.run.any_symmetry()
+                                ? sph::scene_hole(sph::unfold_symmetry(ps, scene.run), scene, body)
+                                : sph::scene_hole(ps, scene, body);
         return h.found ? h.outline.area_diameter : 0.0;
       };
     }

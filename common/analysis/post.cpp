@@ -2,6 +2,7 @@
 
 #include "common/analysis/balance.hpp"
 #include "common/analysis/pictures.hpp"
+#include "common/analysis/unfold.hpp"
 #include "common/core/columns.hpp"
 #include "common/core/error.hpp"
 #include "common/core/fileutil.hpp"
@@ -54,7 +55,7 @@ MetricsReport post_metrics(const Scene& scene, const std::string& run_dir,
                            const std::string& out_json, const MetricsOptions& opt) {
   RunDir run = scan_run_dir(run_dir);
   const std::string analysed = run.analysed(scene.post.snapshot);
-  ParticleStore state = read_particles(analysed);
+  ParticleStore state = read_state(analysed);
   // Bodies retired during the run (run stages) are measured in the state they were retired in.
   std::vector<std::string> retired;
   for (const auto& e : fs::directory_iterator(run_dir)) {
@@ -64,7 +65,7 @@ MetricsReport post_metrics(const Scene& scene, const std::string& run_dir,
   }
   std::sort(retired.begin(), retired.end());
   for (const auto& r : retired) {
-    ParticleStore gone = read_particles(r);
+    ParticleStore gone = read_state(r);
     if (gone.meta.body_names != state.meta.body_names) continue;
     const std::uint64_t n0 = state.size();
     state.append(gone);
@@ -72,7 +73,7 @@ MetricsReport post_metrics(const Scene& scene, const std::string& run_dir,
   }
   std::optional<ParticleStore> first;
   const std::string first_path = run.first();
-  if (first_path != analysed) first = read_particles(first_path);
+  if (first_path != analysed) first = read_state(first_path);
   std::optional<Diagnostics> diag;
   std::vector<std::string> notes;
   if (run.diagnostics) {
@@ -115,7 +116,7 @@ std::vector<std::string> post_vtk(const std::string& run_dir, const std::string&
   double last_time = -std::numeric_limits<double>::infinity();
   std::int64_t last_step = -1;
   for (const auto& path : run.states()) {
-    ParticleStore ps = read_particles(path);
+    ParticleStore ps = read_state(path);
     const bool is_final = run.final_file && path == *run.final_file;
     if (is_final && !series.empty() && ps.meta.time == last_time && ps.meta.step == last_step)
       continue;
@@ -137,8 +138,8 @@ std::vector<std::string> post_pictures(const std::string& run_dir, const std::st
                                        const PictureOptions& opt) {
   RunDir run = scan_run_dir(run_dir);
   const std::string first_path = run.first(), last_path = run.analysed();
-  ParticleStore last = read_particles(last_path);
-  ParticleStore first = first_path == last_path ? last : read_particles(first_path);
+  ParticleStore last = read_state(last_path);
+  ParticleStore first = first_path == last_path ? last : read_state(first_path);
   if (last.size() > 0) field_values(last, opt.field); // InputError for an unknown field, early
   if (opt.body && body_id(last, *opt.body) < 0)
     throw InputError("--body: body '" + *opt.body + "' is not in " + base(last_path) +
@@ -157,7 +158,7 @@ std::vector<std::string> post_pictures(const std::string& run_dir, const std::st
   }
   for (const auto& path : states) {
     ParticleStore ps =
-        path == last_path ? ParticleStore() : (path == first_path ? first : read_particles(path));
+        path == last_path ? ParticleStore() : (path == first_path ? first : read_state(path));
     const ParticleStore& s = path == last_path ? last : ps;
     std::vector<std::string> fields = {opt.field};
     if (opt.field != "body") fields.push_back("body");
@@ -252,7 +253,7 @@ std::vector<std::string> post_pictures(const std::string& run_dir, const std::st
     for (const auto& path : run.states()) {
       Totals t = path == last_path
                      ? totals(last)
-                     : (path == first_path ? totals(first) : totals(read_particles(path)));
+                     : (path == first_path ? totals(first) : totals(read_state(path)));
       const double x = t.time * 1e6;
       const double ev[3] = {t.e_kin, t.e_int, t.e_total};
       for (int k = 0; k < 3; ++k) {

@@ -119,7 +119,11 @@ Generation generate(const Scene& scene, const GenerateOptions& opt) {
                            num(run.periodic_max[a] * 1e3) + " mm");
       }
     }
-    R.lattice = fill_shape(b.shape, R.spacing, kind);
+    Vec3 offset{};
+    if (scene.run.any_symmetry())
+      offset = symmetry_offset(lattice_layout(b.shape, R.spacing, kind), scene.run.symmetry,
+                               scene.run.symmetry_point, key);
+    R.lattice = fill_shape(b.shape, R.spacing, kind, offset);
     R.lattice_sites = R.lattice.size();
     if (R.lattice_sites == 0)
       throw InputError(key + ": no particles: spacing = " + num(R.spacing * 1e3) +
@@ -135,6 +139,16 @@ Generation generate(const Scene& scene, const GenerateOptions& opt) {
             " mm does not divide the body well); its " + "mass differs alike");
     }
     keep[bi].assign(R.lattice.size(), 1);
+    // Symmetry planes: only the part on their + side is modelled (the sites sit half a spacing
+    // off the planes, so none is on its own image).
+    auto modelled = [&](const Vec3& p) {
+      for (int a = 0; a < 3; ++a)
+        if (scene.run.symmetry[a] && !(p[a] > scene.run.symmetry_point[a])) return false;
+      return true;
+    };
+    if (scene.run.any_symmetry())
+      for (std::size_t s = 0; s < R.lattice.size(); ++s)
+        keep[bi][s] = modelled(R.lattice.pos[s]);
     if (b.foam) {
       std::string fkey = key + " foam";
       t0 = Clock::now();
@@ -142,7 +156,7 @@ Generation generate(const Scene& scene, const GenerateOptions& opt) {
       R.pores = generate_pores(*R.foam, b.shape);
       R.cut = cut_foam(R.lattice, *R.pores, *R.foam, fkey);
       for (std::size_t s = 0; s < R.lattice.size(); ++s)
-        keep[bi][s] = R.cut->removed[s] ? 0 : 1;
+        keep[bi][s] = keep[bi][s] && !R.cut->removed[s];
       R.seconds_foam = since(t0);
       if (opt.foam_stats) {
         t0 = Clock::now();
@@ -198,7 +212,10 @@ Generation generate(const Scene& scene, const GenerateOptions& opt) {
     if (k == 0) // every site removed: by the foam's pores or by the bodies that cut this one
       throw InputError(body_key(scene, scene.bodies[bi]) + ": no particles left: " +
                        (G.bodies[bi].removed_by_cuts ? "every one lies inside a body that cuts it"
-                                                     : "the foam's pores remove every one"));
+                        : scene.run.any_symmetry()
+                            ? "the foam's pores or the symmetry planes (run.symmetry: only the + "
+                              "side of each plane is modelled) remove every one"
+                            : "the foam's pores remove every one"));
   }
   ps.resize(total);
   double *x = ps.f64(col::x), *y = ps.f64(col::y), *z = ps.f64(col::z);

@@ -41,7 +41,7 @@ double estimate_sites(const ShapeSpec& s, double dx, LatticeKind k) {
   return shape_volume(s) / volume_per_site(k, dx);
 }
 
-BodyLattice fill_shape(const ShapeSpec& s, double dx, LatticeKind kind) {
+BodyLattice lattice_layout(const ShapeSpec& s, double dx, LatticeKind kind) {
   if (!(dx > 0) || !std::isfinite(dx)) throw InputError("lattice spacing must be positive");
   BodyLattice L;
   L.kind = kind;
@@ -58,6 +58,35 @@ BodyLattice fill_shape(const ShapeSpec& s, double dx, LatticeKind kind) {
     L.n[a] = static_cast<std::int32_t>(m) + 2;
     L.center_index[a] = 1.0 + (m - 1.0) / 2.0;
   }
+  return L;
+}
+
+Vec3 symmetry_offset(const BodyLattice& L, const std::array<bool, 3>& planes, const Vec3& point,
+                     const std::string& key) {
+  Vec3 off{};
+  for (int a = 0; a < 3; ++a) {
+    if (!planes[a]) continue;
+    const char ax = char('x' + a);
+    if (L.kind != LatticeKind::cubic)
+      throw InputError(key + ": a symmetry plane (run.symmetry = \"" + std::string(1, ax) +
+                       "\") needs the cubic lattice (discretization.lattice = \"cubic\")");
+    int k = -1;
+    for (int q = 0; q < 3; ++q)
+      if (std::abs(std::abs(L.frame.e[q][a]) - 1.0) < 1e-12) k = q;
+    if (k < 0)
+      throw InputError(key + ": its lattice axes are not aligned with the symmetry plane normal " +
+                       std::string(1, ax) + " (a tilted cylinder cannot be cut by the plane)");
+    // Any site's coordinate along a, e.g. that of index (0, 0, 0), fixes the phase.
+    const double c = L.frame.to_world(L.local(0, 0, 0))[a];
+    double phase = (c - point[a]) / L.dx;
+    phase -= std::floor(phase); // in [0, 1)
+    off[a] = (0.5 - phase) * L.dx;
+  }
+  return off;
+}
+
+BodyLattice fill_shape(const ShapeSpec& s, double dx, LatticeKind kind, const Vec3& offset) {
+  BodyLattice L = lattice_layout(s, dx, kind);
   double est = estimate_sites(s, dx, kind);
   L.pos.reserve(static_cast<std::size_t>(est * 1.02 + 64));
   L.ijk.reserve(static_cast<std::size_t>(est * 1.02 + 64));
@@ -65,6 +94,8 @@ BodyLattice fill_shape(const ShapeSpec& s, double dx, LatticeKind kind) {
     for (std::int32_t j = 0; j < L.n[1]; ++j)
       for (std::int32_t i = 0; i < L.n[0]; ++i) {
         Vec3 p = L.frame.to_world(L.local(i, j, k));
+        for (int a = 0; a < 3; ++a)
+          p[a] += offset[a];
         if (!shape_contains(s, p)) continue;
         L.pos.push_back(p);
         L.ijk.push_back({i, j, k});

@@ -47,8 +47,17 @@ struct BodyLattice {
 
 /// Number of sites a fill would give, estimated from the volume (for size checks).
 double estimate_sites(const ShapeSpec& s, double dx, LatticeKind k);
-/// Fills the shape with the lattice of spacing dx (dx > 0).
-BodyLattice fill_shape(const ShapeSpec& s, double dx, LatticeKind k);
+/// Fills the shape with the lattice of spacing dx (dx > 0), the sites shifted by `offset`
+/// (world, m) from the layout centred on the frame origin.
+BodyLattice fill_shape(const ShapeSpec& s, double dx, LatticeKind k, const Vec3& offset = {});
+/// The layout fill_shape uses (frame, pitch, index box, centre index), without sites.
+BodyLattice lattice_layout(const ShapeSpec& s, double dx, LatticeKind k);
+/// The offset that puts the sites of a cubic lattice half a spacing off each symmetry plane
+/// (`planes[a]`: the plane normal to world axis a through `point`), so that no site sits on
+/// its own mirror image. InputError naming `key` when the lattice is hcp or its axes are not
+/// aligned with a plane's normal.
+Vec3 symmetry_offset(const BodyLattice& layout, const std::array<bool, 3>& planes,
+                     const Vec3& point, const std::string& key);
 
 /// Index offsets (di, dj, dk) in [-1, 1]^3 \ {0} of the lattice neighbours within
 /// 1.01 dx of a site, for each of the four (j, k) parity classes: [2*(k&1) + (j&1)].

@@ -185,9 +185,9 @@ TEST(SolidTaylor, SymmetryPlanesGiveTheMirrorRodResultAtAnEighthOfTheParticles) 
 TEST(SolidTaylorLong, OfhcCopperRodMatchesWilkinsGuinan1973) {
   if (!std::getenv("SPH_LONG_TESTS"))
     GTEST_SKIP() << "long test: set SPH_LONG_TESTS=1 (ctest -L long runs it so)";
-  const int nd[3] = {8, 16, 24};
-  TaylorResult r[3];
-  for (int k = 0; k < 3; ++k) {
+  const int nd[4] = {8, 16, 24, 32};
+  TaylorResult r[4];
+  for (int k = 0; k < 4; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
     r[k] = run_taylor(nd[k]);
     report("convergence", nd[k], r[k], seconds_since(t0));
