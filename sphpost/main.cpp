@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   plot->add_option("-o,--output", plot_out, "PNG file");
   plot->add_option("--x", cpo.x, "column for the x axis")->required();
   plot->add_option("--y", cpo.y, "column for the y axis")->required();
+  plot->add_option("--err", cpo.err, "column of error bar half-heights (optional)");
   plot->add_option("--label", plot_label, "(ignored: point labels are not drawn)");
   plot->add_flag("--logx", cpo.logx, "logarithmic x axis");
   plot->add_flag("--logy", cpo.logy, "logarithmic y axis");

@@ -417,9 +417,9 @@ Image hole_view(const ParticleStore& ps, const PlateView& pv, const HoleResult& 
   img.line(ix - 10, iy, ix + 10, iy, colours::black, 2);
   img.line(ix, iy - 10, ix, iy + 10, colours::black, 2);
   fr.axes(img, axis_name(su * fr3.u) + " (mm)", axis_name(fr3.v) + " (mm)", kMm, false);
-  std::string title =
-      opt.title.empty() ? pv.body + " seen along " + axis_name((opt.rear ? 1.0 : -1.0) * fr3.n)
-                        : opt.title;
+  std::string title = opt.title.empty()
+                          ? pv.body + " seen along " + axis_name((opt.rear ? 1.0 : -1.0) * fr3.n)
+                          : opt.title;
   img.text(left, 14, title, colours::black, 2);
   char b[200];
   if (hole.found)
@@ -441,10 +441,11 @@ Image line_plot(const std::vector<Series>& series, const PlotOptions& opt) {
   for (const auto& s : series)
     for (std::size_t k = 0; k < std::min(s.x.size(), s.y.size()); ++k) {
       if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      const double e = k < s.err.size() && std::isfinite(s.err[k]) ? std::abs(s.err[k]) : 0.0;
       a0 = std::min(a0, s.x[k]);
       a1 = std::max(a1, s.x[k]);
-      b0 = std::min(b0, s.y[k]);
-      b1 = std::max(b1, s.y[k]);
+      b0 = std::min(b0, s.y[k] - e);
+      b1 = std::max(b1, s.y[k] + e);
     }
   const bool empty = !(a1 >= a0);
   if (empty) {
@@ -486,6 +487,15 @@ Image line_plot(const std::vector<Series>& series, const PlotOptions& opt) {
       px = x;
       py = y;
       have = true;
+    }
+    // error bars with caps
+    for (std::size_t k = 0; k < std::min({s.x.size(), s.y.size(), s.err.size()}); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k]) || !std::isfinite(s.err[k])) continue;
+      const double e = std::abs(s.err[k]);
+      const double x = fr.px(s.x[k]), ylo = fr.py(s.y[k] - e), yhi = fr.py(s.y[k] + e);
+      img.line(x, ylo, x, yhi, c, 2);
+      img.line(x - 6, ylo, x + 6, ylo, c, 2);
+      img.line(x - 6, yhi, x + 6, yhi, c, 2);
     }
   }
   // legend

@@ -51,6 +51,7 @@ Image hole_view(const ParticleStore& ps, const PlateView& pv, const HoleResult& 
 struct Series {
   std::string name;
   std::vector<double> x, y;
+  std::vector<double> err; ///< optional: error bar y -/+ err[k] at each point (NaN: none)
 };
 struct PlotOptions {
   std::string title, xlabel, ylabel;

@@ -6,8 +6,10 @@
 #include "common/core/fileutil.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -20,6 +22,7 @@ std::vector<std::string> split(const std::string& line) {
   std::string cell;
   while (std::getline(ss, cell, ','))
     out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back(); // a trailing empty cell
   return out;
 }
 } // namespace
@@ -35,13 +38,16 @@ void plot_csv(const std::string& csv, const std::string& png, const CsvPlotOptio
     return std::size_t(it - head.begin());
   };
   const std::size_t cx = col(opt.x), cy = col(opt.y);
-  std::vector<std::pair<double, double>> pts;
+  const bool with_err = !opt.err.empty();
+  if (with_err && opt.logy) throw InputError(csv + ": error bars need a linear y axis");
+  const std::size_t ce = with_err ? col(opt.err) : cy;
+  std::vector<std::array<double, 3>> pts;
   int row = 1;
   while (std::getline(in, line)) {
     ++row;
     if (line.empty()) continue;
     auto cells = split(line);
-    if (cells.size() <= std::max(cx, cy))
+    if (cells.size() <= std::max({cx, cy, ce}))
       throw InputError(csv + ": row " + std::to_string(row) + " is short");
     char* e1 = nullptr;
     char* e2 = nullptr;
@@ -51,14 +57,26 @@ void plot_csv(const std::string& csv, const std::string& png, const CsvPlotOptio
       throw InputError(csv + ": row " + std::to_string(row) + ": non-numeric value");
     if ((opt.logx && x <= 0) || (opt.logy && y <= 0))
       throw InputError(csv + ": row " + std::to_string(row) + ": value <= 0 on a log axis");
-    pts.push_back({opt.logx ? std::log10(x) : x, opt.logy ? std::log10(y) : y});
+    double err = std::numeric_limits<double>::quiet_NaN();
+    if (with_err && !cells[ce].empty()) {
+      char* e3 = nullptr;
+      err = std::strtod(cells[ce].c_str(), &e3);
+      if (e3 == cells[ce].c_str() || err < 0)
+        throw InputError(csv + ": row " + std::to_string(row) + ": column '" + opt.err +
+                         "' is not a non-negative number: '" + cells[ce] + "'");
+    }
+    pts.push_back({opt.logx ? std::log10(x) : x, opt.logy ? std::log10(y) : y, err});
   }
   if (pts.empty()) throw InputError(csv + ": no data rows");
-  std::sort(pts.begin(), pts.end());
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
+    return a[0] < b[0] || (a[0] == b[0] && a[1] < b[1]);
+  });
   Series s;
   s.name = opt.y;
-  for (auto& [x, y] : pts)
+  for (auto& [x, y, e] : pts) {
     s.x.push_back(x), s.y.push_back(y);
+    if (with_err) s.err.push_back(e);
+  }
   PlotOptions po;
   po.title = opt.title;
   po.xlabel = opt.logx ? "log10 " + opt.xlabel : opt.xlabel;

@@ -7,6 +7,7 @@ namespace sph {
 
 struct CsvPlotOptions {
   std::string x, y; ///< column names
+  std::string err;  ///< optional column: error bar half-heights (empty cell or NaN: none)
   bool logx = false, logy = false;
   std::string title, xlabel, ylabel;
 };

@@ -232,12 +232,12 @@ std::vector<std::string> post_pictures(const std::string& run_dir, const std::st
         xlabel = "row";
       }
       for (const char* c : {"e_kin", "e_int", "e_total"})
-        if (const auto* v = d.column(c)) energy.push_back({c, x, *v});
+        if (const auto* v = d.column(c)) energy.push_back({c, x, *v, {}});
       const auto *px = d.column("px"), *py = d.column("py"), *pz = d.column("pz");
       for (auto [n, v] : {std::pair{"px", px}, std::pair{"py", py}, std::pair{"pz", pz}})
-        if (v) momentum.push_back({n, x, *v});
+        if (v) momentum.push_back({n, x, *v, {}});
       if (px && py && pz) {
-        Series m{"|p|", x, {}};
+        Series m{"|p|", x, {}, {}};
         for (std::size_t k = 0; k < d.rows; ++k)
           m.y.push_back(std::sqrt((*px)[k] * (*px)[k] + (*py)[k] * (*py)[k] + (*pz)[k] * (*pz)[k]));
         momentum.push_back(m);
@@ -248,8 +248,8 @@ std::vector<std::string> post_pictures(const std::string& run_dir, const std::st
     }
   }
   if (!have) { // from the states themselves
-    energy = {{"e_kin", {}, {}}, {"e_int", {}, {}}, {"e_total", {}, {}}};
-    momentum = {{"px", {}, {}}, {"py", {}, {}}, {"pz", {}, {}}, {"|p|", {}, {}}};
+    energy = {{"e_kin", {}, {}, {}}, {"e_int", {}, {}, {}}, {"e_total", {}, {}, {}}};
+    momentum = {{"px", {}, {}, {}}, {"py", {}, {}, {}}, {"pz", {}, {}, {}}, {"|p|", {}, {}, {}}};
     for (const auto& path : run.states()) {
       Totals t = path == last_path
                      ? totals(last)

@@ -41,8 +41,8 @@ void Solver::check_symmetry_side() const {
         o << "particle " << P.id[i] << " of body '" << ps_.meta.body_names[P.body[i]]
           << "' lies at " << char('x' + a) << " = " << c[a][i] << " m, not on the model's side "
           << "of the symmetry plane " << char('x' + a) << " = " << p0
-          << " m (run.symmetry, run.symmetry_point): the particles must lie at "
-          << char('x' + a) << " >= " << p0
+          << " m (run.symmetry, run.symmetry_point): the particles must lie at " << char('x' + a)
+          << " >= " << p0
           << " + a quarter spacing (a lattice offset by half a spacing from the plane)";
         throw InputError(o.str());
       }

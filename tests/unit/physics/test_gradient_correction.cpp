@@ -85,8 +85,7 @@ TEST(GradientCorrection, LinearVelocityFieldIsExactAtEveryParticleOfABlock) {
     // distance to the nearest face, in spacings
     const double d = (half - std::max({std::abs(x[i]), std::abs(y[i]), std::abs(z[i])})) / dx;
     if (d > 2.5) worst_off_interior = std::max(worst_off_interior, std::abs(ep[i] / e - 1));
-    const bool corner =
-        std::min({std::abs(x[i]), std::abs(y[i]), std::abs(z[i])}) > half - dx;
+    const bool corner = std::min({std::abs(x[i]), std::abs(y[i]), std::abs(z[i])}) > half - dx;
     if (corner) best_off_corner = std::min(best_off_corner, std::abs(ep[i] / e - 1));
   }
   std::printf("[gradient] edot relative error: corrected worst %.2e; plain interior worst %.3f, "

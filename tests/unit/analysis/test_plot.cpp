@@ -1,0 +1,61 @@
+// Line plots with error bars (the foam-whipple study's mean and spread per point) and
+// `sphpost plot`'s CSV reader: what is drawn where, and the errors on bad CSV input.
+#include "common/analysis/image.hpp"
+#include "common/analysis/pictures.hpp"
+#include "common/analysis/plot_csv.hpp"
+#include "common/core/error.hpp"
+#include "common/core/fileutil.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+using namespace sph;
+namespace fs = std::filesystem;
+
+TEST(Plot, ErrorBarIsDrawnAtItsPointOnly) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Series s{"depth", {1, 2, 3}, {0, 0, 0}, {nan, 1.0, nan}};
+  PlotOptions po;
+  const Image with = line_plot({s}, po);
+  s.err.clear();
+  const Image without = line_plot({s}, po);
+  // Plot area x from 120 to 1060 px: x = 2 is at 590. The y range with the bar is -1 .. 1 plus
+  // 5 % margins, 60 .. 570 px: y = 0.9 is at 60 + 510 * (1.1 - 0.9) / 2.2.
+  const int x = 590, y = 60 + int(510 * 0.2 / 2.2);
+  const Rgb c = category_colour(0);
+  EXPECT_EQ(with.get(x, y), c);
+  EXPECT_NE(without.get(x, y), c);
+  // No bar at x = 1 (NaN).
+  const int x1 = 120 + 5;
+  EXPECT_NE(with.get(x1, y), c);
+}
+
+TEST(Plot, CsvWithErrorColumnAndItsBadInput) {
+  const fs::path dir = fs::temp_directory_path() / "sph_test_plot";
+  fs::create_directories(dir);
+  const std::string csv = (dir / "a.csv").string(), png = (dir / "a.png").string();
+  write_text_atomic(csv, "pore_mm,mean,sd\n0.6,0.30,0.05\n1.0,0.20,\n1.5,0.25,0.10\n");
+  CsvPlotOptions o;
+  o.x = "pore_mm";
+  o.y = "mean";
+  o.err = "sd";
+  plot_csv(csv, png, o);
+  EXPECT_GT(fs::file_size(png), 1000u);
+  o.err = "nope";
+  EXPECT_THROW(plot_csv(csv, png, o), InputError);
+  o.err = "sd";
+  o.logy = true;
+  EXPECT_THROW(plot_csv(csv, png, o), InputError);
+  o.logy = false;
+  write_text_atomic(csv, "pore_mm,mean,sd\n0.6,0.30,-0.05\n");
+  try {
+    plot_csv(csv, png, o);
+    ADD_FAILURE() << "negative error bar accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sd"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
