@@ -1,20 +1,25 @@
 # foam-whipple: the seed's parametric study.
 #   make -C cases/foam-whipple           one run of the default foam (out/metrics.json)
-#   make -C cases/foam-whipple study     the sweep: pore size x 4, density x 3, spread x 3,
-#                                        3 foam realisations (seeds) per point -> study/report.md
+#   make -C cases/foam-whipple study     the sweep -> study/report.md and study/*.png:
+#       pore size 0.6 / 1.0 / 1.5 / 2.0 mm, relative density 0.2 / 0.33 / 0.45 and pore-size
+#       spread 0 / 0.1 / 0.3 around the default foam (1.0 mm, 0.33, 0.1), each point with
+#       SEEDS foam realisations: 8 distinct points x 3 seeds = 24 runs.
+#   make -C cases/foam-whipple study SEEDS="1 2 3 4 5"    more realisations per point
 include ../common.mk
-PORES     ?= 0.6 1.0 1.5 2.0
-DENSITIES ?= 0.2 0.33 0.45
-SPREADS   ?= 0.0 0.1 0.3
-SEEDS     ?= 1 2 3
-POINTS := $(foreach d,$(PORES),pore-$(d)) $(foreach r,$(DENSITIES),rho-$(r)) $(foreach s,$(SPREADS),spread-$(s))
+SEEDS  ?= 1 2 3
+# The default foam is the middle point of every sweep ("base"); the others change one parameter.
+POINTS ?= base pore-0.6 pore-1.5 pore-2.0 rho-0.2 rho-0.45 spread-0.0 spread-0.3
+SET_base   =
 SET_pore   = --set 'body.foam.foam.pore_diameter=$(1) mm'
 SET_rho    = --set body.foam.foam.relative_density=$(1)
 SET_spread = --set body.foam.foam.size_spread=$(1)
-.PHONY: study
+.PHONY: study study-report
 STUDY_RUNS := $(foreach p,$(POINTS),$(foreach s,$(SEEDS),study/$(p)/seed-$(s)/metrics.json))
 study: $(STUDY_RUNS)
-	python3 study.py study "$(POINTS)" "$(SEEDS)" > study/report.md
+	$(MAKE) --no-print-directory study-report
+# The report from whatever runs have finished (also while the study is still running).
+study-report:
+	python3 study.py --root study --seeds "$(SEEDS)" --bin $(BIN) > study/report.md
 	cat study/report.md
 study/%/metrics.json:
 	$(eval P := $(word 1,$(subst /, ,$*)))

@@ -34,6 +34,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -131,6 +133,18 @@ TaylorResult run_taylor(int n_diam, bool planes = true) {
     r.max_eps = std::max(r.max_eps, ep[i]);
     if (z0[i] < dx) rmax = std::max(rmax, std::hypot(x[i], y[i])); // the layer on the wall
   }
+  if (std::getenv("SPH_TAYLOR_RADII")) { // diagnostics: the wall layer's outer radii
+    std::vector<std::array<double, 4>> rr;
+    for (std::uint64_t i = 0; i < q.size(); ++i)
+      if (b[i] == 0 && z[i] < 3 * dx)
+        rr.push_back({std::hypot(x[i], y[i]), std::hypot(q.f64(col::x0)[i], q.f64(col::y0)[i]),
+                      z[i], z0[i]});
+    std::sort(rr.rbegin(), rr.rend());
+    for (std::size_t k = 0; k < std::min<std::size_t>(rr.size(), 40); ++k)
+      std::printf("  r %.3f mm (from r0 %.3f mm), z %.3f mm (z0 %.3f mm)\n", rr[k][0] * 1e3,
+                  rr[k][1] * 1e3, rr[k][2] * 1e3, rr[k][3] * 1e3);
+    std::fflush(stdout);
+  }
   if (planes) r.n *= 8; // the particles of the whole problem (rod and mirror)
   // Particle centres sit dx/2 inside the surfaces.
   r.Lf = zmax + 0.5 * dx;
@@ -214,4 +228,15 @@ TEST(SolidTaylorLong, OfhcCopperRodMatchesWilkinsGuinan1973) {
   EXPECT_NEAR(Linf / kLfExp, 1.0, 0.05);
   EXPECT_NEAR(r[2].Lf / kLfExp, 1.0, 0.06);
   EXPECT_NEAR(r[2].Rf / kRfExp, 1.0, 0.10);
+}
+
+// Diagnostics: one resolution, SPH_TAYLOR_ND=32 (with SPH_TAYLOR_RADII=1 the wall layer's outer
+// radii are printed). Skipped unless SPH_TAYLOR_ND is set.
+TEST(SolidTaylorLong, OneResolutionForDiagnostics) {
+  const char* nd = std::getenv("SPH_TAYLOR_ND");
+  if (!nd) GTEST_SKIP() << "set SPH_TAYLOR_ND (particles across the diameter)";
+  const auto t0 = std::chrono::steady_clock::now();
+  const TaylorResult r = run_taylor(std::atoi(nd));
+  report("diagnostics", std::atoi(nd), r, seconds_since(t0));
+  EXPECT_GT(r.t_stop, 0.0);
 }
