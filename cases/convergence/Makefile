@@ -1,18 +1,23 @@
 # convergence: what accuracy costs in time. Runs cases/bumper-hole at several spacings and a
 # few physics variants, then writes docs/accuracy-cost.md (table + PNG plot).
 #   make -C cases/convergence                 all spacings and variants, then the report
-#   make -C cases/convergence SPACINGS="0.8 0.6 0.4"   a subset
+#   make -C cases/convergence SPACINGS="0.8 0.6 0.4" QSPACINGS=   a subset
 ROOT     := $(abspath ../..)
 BIN      ?= $(ROOT)/build/bin
 THREADS  ?= $(shell nproc)
 SCENE    := $(ROOT)/cases/bumper-hole/scene.toml
 SPACINGS ?= 0.8 0.6 0.4 0.3 0.2
+# Finer spacings run as a quarter (symmetry planes x = 0 and y = 0 through the impact axis:
+# a quarter of the particles and of the cost; docs/solver.md).
+QSPACINGS ?= 0.15
+QUARTER  := --set 'run.symmetry=["x","y"]'
 # Physics variants at the 0.4 mm spacing: name=overrides
-VARIANTS ?= epp jc-noas av-low av-high
+VARIANTS ?= epp jc-noas av-low av-high quarter
 SET_epp      := --set physics.strength_model=elastic-perfectly-plastic
 SET_jc-noas  := --set physics.artificial_stress=false
 SET_av-low   := --set 'physics.artificial_viscosity={alpha=0.5,beta=1.0}'
 SET_av-high  := --set 'physics.artificial_viscosity={alpha=2.5,beta=2.5}'
+SET_quarter  := $(QUARTER)
 
 SHELL := /bin/bash
 .SHELLFLAGS := -o pipefail -c
@@ -25,6 +30,11 @@ tools:
 
 SPACING_RUNS := $(foreach s,$(SPACINGS),out/s$(s)/metrics.json)
 VARIANT_RUNS := $(foreach v,$(VARIANTS),out/v-$(v)/metrics.json)
+QUARTER_RUNS := $(foreach s,$(QSPACINGS),out/q$(s)/metrics.json)
+
+out/q%/metrics.json: $(SCENE) | tools
+	$(MAKE) --no-print-directory -f $(ROOT)/cases/common.mk SCENE=$(SCENE) OUT=out/q$* \
+	  SPACING="$* mm" THREADS=$(THREADS) NOBUILD=1 EXTRA_SETS="$(QUARTER)" out/q$*/metrics.json
 
 out/s%/metrics.json: $(SCENE) | tools
 	$(MAKE) --no-print-directory -f $(ROOT)/cases/common.mk SCENE=$(SCENE) OUT=out/s$* \
@@ -34,8 +44,8 @@ out/v-%/metrics.json: $(SCENE) | tools
 	$(MAKE) --no-print-directory -f $(ROOT)/cases/common.mk SCENE=$(SCENE) OUT=out/v-$* \
 	  SPACING="0.4 mm" THREADS=$(THREADS) NOBUILD=1 EXTRA_SETS="$(SET_$*)" out/v-$*/metrics.json
 
-runs: $(SPACING_RUNS) $(VARIANT_RUNS)
+runs: $(SPACING_RUNS) $(VARIANT_RUNS) $(QUARTER_RUNS)
 
 report: runs
 	python3 report.py --out $(ROOT)/docs/accuracy-cost.md --plot $(ROOT)/docs/accuracy-cost.png \
-	  --bin $(BIN) --spacings "$(SPACINGS)" --variants "$(VARIANTS)"
+	  --bin $(BIN) --spacings "$(SPACINGS)" --qspacings "$(QSPACINGS)" --variants "$(VARIANTS)"

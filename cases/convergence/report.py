@@ -63,15 +63,18 @@ def main():
     ap.add_argument("--plot", required=True)
     ap.add_argument("--bin", required=True)
     ap.add_argument("--spacings", default="")
+    ap.add_argument("--qspacings", default="")
     ap.add_argument("--variants", default="")
     a = ap.parse_args()
     here = os.path.dirname(os.path.abspath(__file__))
     rows, unfinished = [], []
-    for s in a.spacings.split():
-        d = os.path.join(here, "out", "s" + s)
+    runs = [("s", s, "full") for s in a.spacings.split()] + [("q", s, "quarter") for s in a.qspacings.split()]
+    for prefix, s, model in runs:
+        d = os.path.join(here, "out", prefix + s)
         r = read_run(d)
         if r and r.get("hole_mm"):
             r["h"] = float(s)
+            r["model"] = model
             rows.append(r)
             continue
         # A run that has not finished: report how far it got (from its diagnostics log).
@@ -91,7 +94,7 @@ def main():
             variants.append(r)
     if not rows:
         sys.exit("report.py: no finished runs under cases/convergence/out")
-    rows.sort(key=lambda r: -r["h"])
+    rows.sort(key=lambda r: (-r["h"], r["model"]))
     rich = richardson(rows)
     csv = os.path.join(here, "out", "accuracy-cost.csv")
     with open(csv, "w") as f:
@@ -110,12 +113,15 @@ def main():
              "Each run ends when the hole diameter changes by less than 0.5 % per microsecond "
              "(`run.stop` in the scene). Wall time and peak memory (resident set) are measured with "
              "`/usr/bin/time` on this project's 2-core machine; other work may have shared the machine, "
-             "so compare ratios.\n")
-    L.append("| spacing (mm) | h (mm) | particles | steps | end (us) | wall (s) | CPU (s) | particle-steps/s | peak memory (MB) | hole (mm) | min / max Feret (mm) | error vs 11.3 mm |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
+             "so compare ratios. Model \"quarter\": the quarter x, y > 0 with symmetry planes through "
+             "the impact axis (`run.symmetry`), a quarter of the particles (the count shown) and of the "
+             "cost, its lattice offset by half a spacing from the planes; `sphpost` measures the "
+             "unfolded whole plate.\n")
+    L.append("| spacing (mm) | model | h (mm) | particles | steps | end (us) | wall (s) | CPU (s) | particle-steps/s | peak memory (MB) | hole (mm) | min / max Feret (mm) | error vs 11.3 mm |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        L.append("| %.2f | %.2f | %d | %d | %.1f | %.0f | %.0f | %.3g | %.0f | %.2f | %.2f / %.2f | %+.1f %% |" % (
-            r["h"], 1.2 * r["h"], r["particles"], r["steps"], r["t_end_us"], r["wall_s"], r.get("cpu_s", float("nan")), r["rate"],
+        L.append("| %.2f | %s | %.2f | %d | %d | %.1f | %.0f | %.0f | %.3g | %.0f | %.2f | %.2f / %.2f | %+.1f %% |" % (
+            r["h"], r["model"], 1.2 * r["h"], r["particles"], r["steps"], r["t_end_us"], r["wall_s"], r.get("cpu_s", float("nan")), r["rate"],
             r["peak_mb"], r["hole_mm"], r["hole_min_mm"], r["hole_max_mm"],
             (r["hole_mm"] / EXPERIMENT_MM - 1) * 100))
     L.append("")
@@ -142,7 +148,7 @@ def main():
     if plot_ok:
         L.append("![error against wall time](accuracy-cost.png)\n")
     if variants:
-        base = next((r for r in rows if abs(r["h"] - 0.4) < 1e-9), None)
+        base = next((r for r in rows if abs(r["h"] - 0.4) < 1e-9 and r["model"] == "full"), None)
         L.append("## The main physics choices (0.4 mm spacing)\n")
         L.append("CPU time is the user time of sphsolve (both threads); the runs shared the machine "
                  "with other jobs, so the CPU ratio is the better measure of cost.\n")
@@ -150,7 +156,8 @@ def main():
         L.append("|---|---|---|---|---|---|---|---|---|")
         desc = {"epp": "elastic-perfectly-plastic instead of Johnson-Cook",
                 "jc-noas": "no artificial stress", "av-low": "viscosity alpha 0.5, beta 1.0",
-                "av-high": "viscosity alpha 2.5, beta 2.5"}
+                "av-high": "viscosity alpha 2.5, beta 2.5",
+                "quarter": "the same physics as a quarter (symmetry planes x, y)"}
         if base:
             L.append("| default | Johnson-Cook, artificial stress 0.3/4, alpha 1, beta 2 | %d | %.1f | %.0f | %.0f | 1.00 | %.2f | %+.1f %% |" % (
                 base["steps"], base["t_end_us"], base["wall_s"], base["cpu_s"], base["hole_mm"],

@@ -9,24 +9,28 @@
 //   doi:10.3390/ma16155452 (CC BY 4.0); outline digitised by StructBench
 //   (src/structbench/validation/references/taylor_copper.json: Lf_mm 14.7964, Rf_mm 8.3965).
 //
-// The rigid anvil is modelled by symmetry: the rod (z > 0, moving at -v) meets its mirror image
-// (z < 0, moving at +v); by symmetry the plane z = 0 stays at rest and carries no shear, i.e. a
-// frictionless rigid wall. (The experiment's anvil has friction and lets the rod lift off; the
-// glued mirror cannot separate. The run ends when the rod's momentum reaches zero, before any
+// The rigid anvil is modelled by symmetry: the plane z = 0 between the rod (z > 0, moving at
+// -v) and its mirror image stays at rest and carries no shear, i.e. a frictionless rigid wall.
+// It is either the mirror rod itself (2x the particles) or a symmetry plane (run.symmetry); with
+// the rod's own planes x = 0 and y = 0 the model is one eighth of the mirror-rod problem and
+// gives its result (test below). (The experiment's anvil has friction and lets the rod lift
+// off; the mirror cannot separate. The run ends when the rod's momentum reaches zero, before any
 // rebound.) Failure is off (the recovered rod is intact). Artificial viscosity alpha = beta = 0.5
 // (the usual lower values for this low-speed, shear-dominated flow; the defaults 1/2 stiffen the
 // coarse rod by a further ~3 %).
 //
-// Convergence (alpha = beta = 0.5; L_f and R_f vs the experiment):
-//   D0/dx =  8 (  2600 particles):  L_f 16.60 mm (+12.2 %), R_f 6.85 mm (-18.5 %)
-//   D0/dx = 16 ( 20384 particles):  L_f 15.74 mm ( +6.4 %), R_f 7.69 mm ( -8.4 %)
-//   D0/dx = 24 ( 66304 particles):  L_f 15.58 mm ( +5.3 %), R_f 7.99 mm ( -4.8 %)
-// L_f converges at order 1.9 in dx toward 15.44 mm (+4.3 %): what remains is the model (the
-// Johnson-Cook constants of Johnson & Cook's own copper against Wilkins & Guinan's specimen),
-// not the resolution. The test in `make test` runs D0/dx = 8 and holds it to its coarse band;
-// the "long" test (CTest label long, SPH_LONG_TESTS=1; ~20 min on one loaded core) runs the
-// three resolutions and checks the extrapolated L_f within 5 % of the experiment, D0/dx = 24
-// within 6 % in L_f and 10 % in R_f.
+// Convergence (alpha = beta = 0.5; L_f and R_f vs the experiment; particles of the whole
+// mirror-rod problem, an eighth of them simulated):
+//   D0/dx =  8 (   2600 particles):  L_f 16.60 mm (+12.2 %), R_f 6.85 mm (-18.5 %)
+//   D0/dx = 16 (  20384 particles):  L_f 15.74 mm ( +6.4 %), R_f 7.69 mm ( -8.4 %)
+//   D0/dx = 24 (  66304 particles):  L_f 15.58 mm ( +5.3 %), R_f 7.99 mm ( -4.8 %)
+//   D0/dx = 32 ( 160776 particles):  L_f 15.33 mm ( +3.6 %), R_f 8.94 mm ( +6.4 %)
+// L_f falls toward the experiment (the order-1.9 fit of 8/16/24 gives 15.44 mm, +4.3 %; 32 lies
+// below it). The footprint overshoots at 32: the rim flows out along the frictionless wall,
+// which the experiment's friction holds back. `make test` runs D0/dx = 8 (a coarse band) and
+// D0/dx = 32 (L_f within 5 % of the experiment; R_f held to 10 %, a 5 % miss reported); the
+// "long" test (CTest label long) runs the convergence and checks the extrapolated L_f within
+// 5 %.
 #include "common/core/columns.hpp"
 #include "common/physics/solver.hpp"
 #include "sim_util.hpp"
@@ -112,7 +116,7 @@ TaylorResult run_taylor(int n_diam, bool planes = true) {
     const double* mass = qs.f64(col::mass);
     const std::int32_t* b = qs.i32(col::body);
     double P = 0;
-    for (std::uint64_t i = 0; i < qs.size(); ++i)
+    for (std::uint64_t i = 0; i < q.owned_count(); ++i)
       if (b[i] == 0) P += mass[i] * vz[i];
     if (P < 0) return true;
     r.t_stop = q.time();
@@ -127,7 +131,7 @@ TaylorResult run_taylor(int n_diam, bool planes = true) {
   const double* ep = q.f64(col::eps_p);
   const std::int32_t* b = q.i32(col::body);
   double zmax = 0, rmax = 0;
-  for (std::uint64_t i = 0; i < q.size(); ++i) {
+  for (std::uint64_t i = 0; i < s.owned_count(); ++i) {
     if (b[i] != 0) continue;
     zmax = std::max(zmax, z[i]);
     r.max_eps = std::max(r.max_eps, ep[i]);
@@ -135,7 +139,7 @@ TaylorResult run_taylor(int n_diam, bool planes = true) {
   }
   if (std::getenv("SPH_TAYLOR_RADII")) { // diagnostics: the wall layer's outer radii
     std::vector<std::array<double, 4>> rr;
-    for (std::uint64_t i = 0; i < q.size(); ++i)
+    for (std::uint64_t i = 0; i < s.owned_count(); ++i)
       if (b[i] == 0 && z[i] < 3 * dx)
         rr.push_back({std::hypot(x[i], y[i]), std::hypot(q.f64(col::x0)[i], q.f64(col::y0)[i]),
                       z[i], z0[i]});
@@ -196,6 +200,17 @@ TEST(SolidTaylor, SymmetryPlanesGiveTheMirrorRodResultAtAnEighthOfTheParticles) 
   EXPECT_NEAR(double(eighth.steps), double(full.steps), 2.0);
 }
 
+TEST(SolidTaylor, OfhcCopperRodFineWithinFivePercentOfWilkinsGuinan1973) {
+  // D0/dx = 32 as one eighth (20,097 particles, ~5,800 steps): ~3 min on 2 cores.
+  const auto t0 = std::chrono::steady_clock::now();
+  const TaylorResult r = run_taylor(32);
+  report("fine", 32, r, seconds_since(t0));
+  ASSERT_GT(r.t_stop, 0.0) << "the rod did not stop";
+  EXPECT_NEAR(r.Lf / kLfExp, 1.0, 0.05); // the final length: the published criterion
+  EXPECT_NEAR(r.Rf / kRfExp, 1.0, 0.10); // the footprint (frictionless wall: 6.4 % over)
+  EXPECT_GT(r.max_eps, 1.0);
+}
+
 TEST(SolidTaylorLong, OfhcCopperRodMatchesWilkinsGuinan1973) {
   if (!std::getenv("SPH_LONG_TESTS"))
     GTEST_SKIP() << "long test: set SPH_LONG_TESTS=1 (ctest -L long runs it so)";
@@ -223,6 +238,7 @@ TEST(SolidTaylorLong, OfhcCopperRodMatchesWilkinsGuinan1973) {
               Linf * 1e3, kLfExp * 1e3, 100 * (Linf / kLfExp - 1));
   EXPECT_GT(r[0].Lf, r[1].Lf); // converging from above
   EXPECT_GT(r[1].Lf, r[2].Lf);
+  EXPECT_GT(r[2].Lf, r[3].Lf);
   EXPECT_GT(p, 0.8);
   EXPECT_LT(p, 4.0);
   EXPECT_NEAR(Linf / kLfExp, 1.0, 0.05);
