@@ -192,6 +192,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
       P.drho[i] = 0.0;
       P.B[i] = 0.0;
       P.mumax[i] = 0.0;
+      P.lone[i] = 0;
       if constexpr (STR)
         for (int c = 0; c < 6; ++c)
           P.dS[c][i] = 0.0;
@@ -206,6 +207,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
     double divv = 0;
     double ax = 0, ay = 0, az = 0, B = 0, mumax = 0, xsx = 0, xsy = 0, xsz = 0;
     double M00 = 0, M01 = 0, M02 = 0, M10 = 0, M11 = 0, M12 = 0, M20 = 0, M21 = 0, M22 = 0;
+    const std::uint64_t pairs0 = pairs;
     for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
       const std::uint32_t j = idx[k];
       double dx = xi - P.x[j], dy = yi - P.y[j], dz = zi - P.z[j];
@@ -265,6 +267,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
     P.az[i] = az;
     P.B[i] = B;
     P.mumax[i] = mumax;
+    P.lone[i] = pairs == pairs0;
     if constexpr (STR) divv = L00 + L11 + L22;
     // 0 - x (not -x) so that a zero rate is +0, as for skipped particles.
     P.drho[i] = 0.0 - rhoi * divv;
@@ -345,8 +348,8 @@ using ForceFn = std::uint64_t (*)(const Solver::Ptrs&, const PairConsts&, const 
 using EnergyFn = void (*)(const Solver::Ptrs&, const PairConsts&, const NeighbourGrid&);
 
 template <int Bits> ForceFn force_entry() {
-  return &force_loop<bool(Bits & 1), bool(Bits & 2), bool(Bits & 4), bool(Bits & 8),
-                     bool(Bits & 16), bool(Bits & 32), bool(Bits & 64) && bool(Bits & 1)>;
+  return &force_loop < bool(Bits & 1), bool(Bits & 2), bool(Bits & 4), bool(Bits & 8),
+         bool(Bits & 16), bool(Bits & 32), bool(Bits & 64) && bool(Bits & 1) > ;
 }
 template <int Bits> EnergyFn energy_entry() {
   return &energy_loop<bool(Bits & 1), bool(Bits & 2), bool(Bits & 4), bool(Bits & 8),
@@ -426,6 +429,7 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     }
     mats_.push_back(make_material_params(it->second, scene_.physics));
     bulk_.push_back(mats_.back().eos.rho0 * mats_.back().eos.c0 * mats_.back().eos.c0);
+    rho_floor_.push_back(scene_.physics.density_floor * mats_.back().eos.rho0);
   }
   const std::uint64_t n = ps_.size();
   {
@@ -606,6 +610,7 @@ void Solver::setup_columns() {
   f64("mumax", kCheckpoint, "m/s");
   ps_.add("disturbed", ColumnType::u8, kCheckpoint, "1");
   ps_.add("active", ColumnType::u8, kScratch, "1");
+  ps_.add("lone", ColumnType::u8, kCheckpoint, "1"); // no neighbour within the kernel support
   for (const char* c : {"vpx", "vpy", "vpz"})
     f64(c, kScratch, "m/s");
   f64("rhop", kScratch, "kg/m^3");
@@ -663,7 +668,7 @@ void Solver::bind() {
   P.drho = ps_.f64("drho"), P.Q = ps_.f64("Q"), P.Cc = ps_.f64("Cc"), P.erate = ps_.f64("erate");
   P.xr = ps_.f64("xr"), P.yr = ps_.f64("yr"), P.zr = ps_.f64("zr");
   P.mumax = ps_.f64("mumax");
-  P.disturbed = ps_.u8("disturbed"), P.active = ps_.u8("active");
+  P.disturbed = ps_.u8("disturbed"), P.active = ps_.u8("active"), P.lone = ps_.u8("lone");
   P.vpx = ps_.f64("vpx"), P.vpy = ps_.f64("vpy"), P.vpz = ps_.f64("vpz");
   P.rhop = ps_.f64("rhop"), P.ep = ps_.f64("ep"), P.hp = ps_.f64("hp"), P.Pr = ps_.f64("Pr");
   P.aox = ps_.f64("aox"), P.aoy = ps_.f64("aoy"), P.aoz = ps_.f64("aoz");
@@ -948,7 +953,12 @@ void Solver::compute_dt() {
     for (std::uint64_t i = 0; i < P.n; ++i) {
       const double c = str ? P.cl[i] : P.cs[i];
       const double v = std::sqrt(P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i] + P.vz[i] * P.vz[i]);
-      const double sig = c + v + 1.2 * (alpha * P.cs[i] + beta * P.mumax[i]);
+      // A particle with no neighbour within its kernel support (a free fragment of the debris
+      // cloud) exchanges nothing, so its sound speed does not limit the step: its motion does
+      // (it must not move deep into a kernel in one step), floored at a tenth of its sound
+      // speed so that a lone particle at rest still bounds the step.
+      const double sig =
+          P.lone[i] ? std::max(v, 0.1 * c) : c + v + 1.2 * (alpha * P.cs[i] + beta * P.mumax[i]);
       double d = cfl * P.h[i] / sig;
       int why = 0;
       const double a = std::sqrt(P.ax[i] * P.ax[i] + P.ay[i] * P.ay[i] + P.az[i] * P.az[i]);
@@ -1019,7 +1029,7 @@ void Solver::post_kick2(double dt) {
     P.vy[i] += h2 * ay;
     P.vz[i] += h2 * az;
     P.e[i] += h2 * de2;
-    P.rho[i] += h2 * P.drho[i];
+    P.rho[i] = std::max(P.rho[i] + h2 * P.drho[i], rho_floor_[P.mat[i]]);
     if (vh) {
       double hn = P.h[i] + h2 * P.dh[i];
       P.h[i] = std::clamp(hn, hlo * P.h0[i], hhi * P.h0[i]);
@@ -1129,8 +1139,9 @@ void Solver::step() {
       R.vz[i] += h2 * az;
       R.ep[i] = R.e[i] + dt * de1;
       R.e[i] += h2 * de1;
-      R.rhop[i] = R.rho[i] + dt * R.drho[i];
-      R.rho[i] += h2 * R.drho[i];
+      const double rf = rho_floor_[R.mat[i]];
+      R.rhop[i] = std::max(R.rho[i] + dt * R.drho[i], rf);
+      R.rho[i] = std::max(R.rho[i] + h2 * R.drho[i], rf);
       if (vh) {
         R.hp[i] = std::clamp(R.h[i] + dt * R.dh[i], scene_.physics.h_min_factor * R.h0[i],
                              scene_.physics.h_max_factor * R.h0[i]);

@@ -107,6 +107,7 @@ private:
   ParticleStore ps_;
   std::vector<MaterialParams> mats_;
   std::vector<double> bulk_; ///< per material: rho0 c0^2, the contact stiffness (pressure pairs)
+  std::vector<double> rho_floor_; ///< per material: physics.density_floor x rho0
   NeighbourGrid grid_;
   PeriodicBox box_;
   double skin_ = 0, h_max_ = 0;

@@ -18,7 +18,7 @@ struct Solver::Ptrs {
   std::uint8_t* failed = nullptr;
   double *ax, *ay, *az, *drho, *dh = nullptr, *h0 = nullptr, *Q, *Cc, *erate;
   double *xr, *yr, *zr, *mumax;
-  std::uint8_t *disturbed, *active;
+  std::uint8_t *disturbed, *active, *lone = nullptr;
   double *vpx, *vpy, *vpz, *rhop, *ep, *hp, *Pr;
   double *aox, *aoy, *aoz, *B, *Dd;
   double *xsx = nullptr, *xsy = nullptr, *xsz = nullptr, *wdp = nullptr;

@@ -87,9 +87,12 @@ struct PhysicsSpec {
   std::optional<double> xsph; ///< XSPH epsilon, absent = off
   bool variable_h = false;
   double h_min_factor = 0.5, h_max_factor = 2.0; ///< bounds on h / h0 with variable h
-  bool velocity_gradient_correction = false;     ///< Randles-Libersky normalisation of L
-  std::optional<std::string> eos;                ///< override every material's EOS model
-  std::optional<std::string> strength_model;     ///< override every material's strength model
+  /// Floor of the density as a fraction of the material's rho0: a particle expanded beyond
+  /// 1/floor of its volume has left its neighbours, and the continuity sum has no meaning.
+  double density_floor = 0.01;
+  bool velocity_gradient_correction = false; ///< Randles-Libersky normalisation of L
+  std::optional<std::string> eos;            ///< override every material's EOS model
+  std::optional<std::string> strength_model; ///< override every material's strength model
   std::vector<InteractionSpec> interactions;
   bool operator==(const PhysicsSpec&) const = default;
 };
@@ -121,8 +124,8 @@ struct RunSpec {
   std::array<bool, 3> symmetry{false, false, false};
   Vec3 symmetry_point{};
   bool any_symmetry() const { return symmetry[0] || symmetry[1] || symmetry[2]; }
-  double domain_margin = 0.5;          ///< m: particles beyond bbox(initial) + margin are removed
-  bool quiet_skipping = true;          ///< skip quiet particles (bit-identical results)
+  double domain_margin = 0.5; ///< m: particles beyond bbox(initial) + margin are removed
+  bool quiet_skipping = true; ///< skip quiet particles (bit-identical results)
   std::string integrator = "leapfrog";
   /// compatible: kinetic + internal energy conserved to round-off (one more pair pass);
   /// standard: the usual SPH energy rate, cheaper, O(dt^2) energy error.

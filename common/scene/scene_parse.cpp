@@ -40,6 +40,7 @@ const Keys kPhysicsKeys = {"strength",
                            "variable_h",
                            "h_min_factor",
                            "h_max_factor",
+                           "density_floor",
                            "velocity_gradient_correction",
                            "eos",
                            "strength_model",
@@ -471,6 +472,8 @@ private:
         p.quantity_or("h_min_factor", dim::none, ps.h_min_factor, Range{0, 1, false, true});
     ps.h_max_factor =
         p.quantity_or("h_max_factor", dim::none, ps.h_max_factor, Range{1, kInf, true, true});
+    ps.density_floor =
+        p.quantity_or("density_floor", dim::none, ps.density_floor, Range{0, 1, true, false});
     ps.velocity_gradient_correction =
         p.boolean("velocity_gradient_correction").value_or(ps.velocity_gradient_correction);
     ps.eos = p.choice("eos", model_values("eos"));
@@ -633,9 +636,11 @@ private:
         const toml::array* a = pn->as_array();
         if (!a) type_error(*pn, r.key(key), "an array of axes such as [\"x\", \"z\"]");
         for (size_t i = 0; i < a->size(); ++i) {
-          std::string ax = read_choice(*a->get(i), r.key(key) + "[" + std::to_string(i) + "]", kAxes);
+          std::string ax =
+              read_choice(*a->get(i), r.key(key) + "[" + std::to_string(i) + "]", kAxes);
           int k = ax[0] - 'x';
-          if (flags[k]) fail(pn, "key '" + r.key(key) + "' = " + show(*pn) + ": axis " + ax + " twice");
+          if (flags[k])
+            fail(pn, "key '" + r.key(key) + "' = " + show(*pn) + ": axis " + ax + " twice");
           flags[k] = true;
           any = true;
         }

@@ -311,3 +311,72 @@ TEST(Solver, DtInitialCapsOnlyTheFirstStep) {
   EXPECT_EQ(big1, free1);
   (void)big_lim, (void)big2;
 }
+
+TEST(Solver, LoneHotParticleDoesNotLimitTheStep) {
+  // A debris particle far from everything, hot (its sound speed far above the block's): with
+  // no neighbour in its kernel it exchanges nothing, so the step is the block's own.
+  auto make = [](bool with_lone) {
+    ParticleStore ps = two_slabs(1e-4, 4, 4, 200.0);
+    if (with_lone) {
+      const double rho0 = library_material("Al2024-T3", "m").rho0;
+      add_block(ps, {5e-3, 5e-3, 5e-3}, {5.1e-3, 5.1e-3, 5.1e-3}, 1e-4, rho0, {0, 0, -100.0}, 1, 0);
+      ps.f64(col::e)[ps.size() - 1] = 5e7; // 50 MJ/kg
+    }
+    return ps;
+  };
+  Scene sc = parse_scene(
+      base_scene("strength = true\nfailure = false\n", "end_time = 1\nquiet_skipping = false\n"),
+      "test");
+  Solver alone(sc, make(false)), with(sc, make(true));
+  for (int k = 0; k < 3; ++k) {
+    alone.step();
+    with.step();
+    EXPECT_EQ(with.last_dt(), alone.last_dt()) << "step " << k;
+  }
+  // The lone particle: found by its position, it flew ballistically with its state unchanged,
+  // and its own CFL limit would have been far below the step taken.
+  const ParticleStore& q = with.particles();
+  std::uint64_t i = 0;
+  while (q.f64(col::x)[i] < 4e-3)
+    ++i;
+  EXPECT_EQ(q.f64(col::vz)[i], -100.0);
+  EXPECT_EQ(q.f64(col::e)[i], 5e7);
+  const double h = q.f64(col::h)[i], c = q.f64(col::cs)[i];
+  EXPECT_LT(0.3 * h / (c + 100.0 + 1.2 * c), 0.5 * alone.last_dt()) << "c " << c;
+}
+
+TEST(Solver, DensityFloorHoldsTheDensityOfAnExplodingCluster) {
+  // A 3 x 3 x 3 cluster flying apart radially at up to 2 km/s: each particle's neighbours all
+  // recede and the continuity sum lowers the density although the particles only separate
+  // (without a floor to about a third of rho0 here; in a debris cloud, where a particle's
+  // neighbours are themselves expanded, through zero, which stops the run). The floor holds it.
+  auto run = [](const std::string& floor_line) {
+    const double rho0 = library_material("Al2024-T3", "m").rho0, dx = 1e-4;
+    ParticleStore ps;
+    add_block(ps, {-1.5 * dx, -1.5 * dx, -1.5 * dx}, {1.5 * dx, 1.5 * dx, 1.5 * dx}, dx, rho0,
+              {0, 0, 0}, 0, 0);
+    for (std::uint64_t i = 0; i < ps.size(); ++i) {
+      ps.f64(col::vx)[i] = 2e3 * ps.f64(col::x)[i] / dx;
+      ps.f64(col::vy)[i] = 2e3 * ps.f64(col::y)[i] / dx;
+      ps.f64(col::vz)[i] = 2e3 * ps.f64(col::z)[i] / dx;
+      ps.f64(col::e)[i] = 1e6; // hot: positive pressure while it expands
+    }
+    ps.meta.body_names = {"a"};
+    ps.meta.material_names = {"Al2024-T3"};
+    Scene sc = parse_scene(base_scene("strength = false\nfailure = true\n" + floor_line,
+                                      "end_time = 1\nquiet_skipping = false\n"),
+                           "test");
+    Solver s(sc, ps);
+    s.advance_to(2e-7); // the outer particles travel 0.4 mm: out of each other's kernels
+    double rmin = 1e300;
+    for (std::uint64_t i = 0; i < s.owned_count(); ++i)
+      rmin = std::min(rmin, s.particles().f64(col::rho)[i]);
+    return rmin / rho0;
+  };
+  const double none = run("density_floor = 0\n"), half = run("density_floor = 0.5\n");
+  std::printf("exploding cluster: lowest density %.3f rho0 without a floor, %.3f with 0.5\n", none,
+              half);
+  EXPECT_LT(none, 0.4);
+  EXPECT_GT(none, 0.0);
+  EXPECT_EQ(half, 0.5);
+}
