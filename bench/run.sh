@@ -36,6 +36,9 @@ echo "== (a) 24,676-particle impact to 10 us (h = 1.005 dx, MG + Johnson-Cook) =
 run_case "(a) 2 threads" "$HERE/impact.toml" --threads 2
 run_case "(a) 1 thread" "$HERE/impact.toml" --threads 1
 run_case "(a) 2 threads, standard energy" "$HERE/impact.toml" --threads 2 --set run.energy_update=standard
+# The same impact as a quarter (symmetry planes x = 0, y = 0): the rate is that of the simulated
+# quarter; the whole problem is 4x the particles in the same wall time.
+run_case "(a) 2 threads, quarter (planes x, y)" "$HERE/impact.toml" --threads 2 --set 'run.symmetry=["x","y"]'
 echo
 echo "== (b) scaled problem, 40 steps each (plate widened, spacing fixed; quiet skipping off so every particle is evaluated) =="
 for n in ${BENCH_SIZES:-1e5 1e6}; do

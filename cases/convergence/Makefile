@@ -10,7 +10,7 @@ SPACINGS ?= 0.8 0.6 0.4 0.3 0.2
 # Finer spacings run as a quarter (symmetry planes x = 0 and y = 0 through the impact axis:
 # a quarter of the particles and of the cost; docs/solver.md).
 QSPACINGS ?= 0.15
-QUARTER  := --set 'run.symmetry=["x","y"]'
+QUARTER  := --set run.symmetry=xy
 # Physics variants at the 0.4 mm spacing: name=overrides
 VARIANTS ?= epp jc-noas av-low av-high quarter
 SET_epp      := --set physics.strength_model=elastic-perfectly-plastic

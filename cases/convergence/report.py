@@ -168,6 +168,14 @@ def main():
                 "%.2f" % (v["cpu_s"] / base["cpu_s"]) if base else "?", v["hole_mm"],
                 (v["hole_mm"] / EXPERIMENT_MM - 1) * 100))
         L.append("")
+        q = next((v for v in variants if v["name"] == "quarter"), None)
+        if q and base:
+            L.append("The quarter is not the full model's discretisation cut in four: its lattice sits half "
+                     "a spacing off the symmetry planes, and so, where a body has an odd number of sites "
+                     "across (the 30 mm plate at 0.4 mm has 75), half a spacing off the full model's. Its "
+                     "hole (%.2f mm against %.2f mm) thus also measures how much the lattice's placement "
+                     "alone moves the result at this spacing; its CPU time is %.0f %% of the full run's.\n" % (
+                         q["hole_mm"], base["hole_mm"], 100 * q["cpu_s"] / base["cpu_s"]))
     open(a.out, "w").write("\n".join(L) + "\n")
     print("\n".join(L))
 

@@ -8,7 +8,7 @@
 include ../common.mk
 SEEDS  ?= 1 2 3
 # The default foam is the middle point of every sweep ("base"); the others change one parameter.
-POINTS ?= base pore-0.6 pore-1.5 pore-2.0 rho-0.2 rho-0.45 spread-0.0 spread-0.3
+POINTS ?= base pore-0.6 pore-1.5 pore-2.0 rho-0.45 spread-0.3 rho-0.2 spread-0.0
 SET_base   =
 SET_pore   = --set 'body.foam.foam.pore_diameter=$(1) mm'
 SET_rho    = --set body.foam.foam.relative_density=$(1)

@@ -383,10 +383,14 @@ Image hole_view(const ParticleStore& ps, const PlateView& pv, const HoleResult& 
   // The face towards the viewer is drawn last.
   std::sort(order.begin(), order.end(),
             [&](auto x, auto y) { return opt.rear ? W[x] > W[y] : W[x] < W[y]; });
-  double wlo = std::numeric_limits<double>::infinity(), whi = -wlo;
-  for (double w : W) {
-    wlo = std::min(wlo, w);
-    whi = std::max(whi, w);
+  // The shading spans the 1st to 99th percentile of the heights, so that a few particles
+  // standing off the face (bulges, lips, edges) do not flatten the face's own relief.
+  double wlo = 0, whi = 0;
+  if (!W.empty()) {
+    std::vector<double> ws = W;
+    std::sort(ws.begin(), ws.end());
+    wlo = ws[std::size_t(0.01 * double(ws.size() - 1))];
+    whi = ws[std::size_t(0.99 * double(ws.size() - 1))];
   }
   for (auto k : order) {
     const auto i = pv.main[k];
@@ -394,7 +398,8 @@ Image hole_view(const ParticleStore& ps, const PlateView& pv, const HoleResult& 
     if (cx < left - 50 || cx > left + pw + 50 || cy < top - 50 || cy > top + ph + 50) continue;
     Rgb c = col.colour(i);
     if (col.categorical && whi > wlo) { // shade by height: the face towards the viewer is bright
-      const double t = 0.55 + 0.45 * (opt.rear ? whi - W[k] : W[k] - wlo) / (whi - wlo);
+      const double t =
+          0.55 + 0.45 * std::clamp((opt.rear ? whi - W[k] : W[k] - wlo) / (whi - wlo), 0.0, 1.0);
       c = {static_cast<std::uint8_t>(c.r * t), static_cast<std::uint8_t>(c.g * t),
            static_cast<std::uint8_t>(c.b * t)};
     }
@@ -466,6 +471,15 @@ Image line_plot(const std::vector<Series>& series, const PlotOptions& opt) {
   const double mb = 0.05 * (b1 - b0);
   b0 -= mb;
   b1 += mb;
+  // Error bars at the first and last x stay clear of the frame.
+  bool bars = false;
+  for (const auto& s : series)
+    bars |= !s.err.empty();
+  if (bars && !empty) {
+    const double ma = 0.05 * (a1 - a0);
+    a0 -= ma;
+    a1 += ma;
+  }
   Frame fr{left, top, opt.width - right, opt.height - bottom, a0, a1, b0, b1};
   fr.axes(img, opt.xlabel, opt.ylabel, 1.0, true);
   for (std::size_t si = 0; si < series.size(); ++si) {

@@ -633,8 +633,23 @@ private:
     auto read_axes = [&](const char* key, std::array<bool, 3>& flags) {
       bool any = false;
       if (const toml::node* pn = r.get(key)) {
+        if (const auto* str = pn->as_string()) { // the short form "xz" (handy in --set)
+          for (char ch : str->get()) {
+            const int k = ch - 'x';
+            if (k < 0 || k > 2)
+              fail(pn, "key '" + r.key(key) + "' = " + show(*pn) +
+                           ": not an axis letter: '" + std::string(1, ch) +
+                           "' (use x, y and z, e.g. \"xy\" or [\"x\", \"y\"])");
+            if (flags[k]) fail(pn, "key '" + r.key(key) + "' = " + show(*pn) + ": axis " +
+                                       std::string(1, ch) + " twice");
+            flags[k] = true;
+            any = true;
+          }
+          return any;
+        }
         const toml::array* a = pn->as_array();
-        if (!a) type_error(*pn, r.key(key), "an array of axes such as [\"x\", \"z\"]");
+        if (!a)
+          type_error(*pn, r.key(key), "an array of axes such as [\"x\", \"z\"] (or \"xz\")");
         for (size_t i = 0; i < a->size(); ++i) {
           std::string ax =
               read_choice(*a->get(i), r.key(key) + "[" + std::to_string(i) + "]", kAxes);

@@ -22,14 +22,15 @@ TEST(Plot, ErrorBarIsDrawnAtItsPointOnly) {
   const Image with = line_plot({s}, po);
   s.err.clear();
   const Image without = line_plot({s}, po);
-  // Plot area x from 120 to 1060 px: x = 2 is at 590. The y range with the bar is -1 .. 1 plus
+  // Plot area x from 120 to 1060 px: x = 2 is at 590 (x 0.9 .. 3.1 with margins). The y range
+  // with the bar is -1 .. 1 plus
   // 5 % margins, 60 .. 570 px: y = 0.9 is at 60 + 510 * (1.1 - 0.9) / 2.2.
   const int x = 590, y = 60 + int(510 * 0.2 / 2.2);
   const Rgb c = category_colour(0);
   EXPECT_EQ(with.get(x, y), c);
   EXPECT_NE(without.get(x, y), c);
   // No bar at x = 1 (NaN).
-  const int x1 = 120 + 5;
+  const int x1 = 120 + int(940 * 0.1 / 2.2); // x = 1, with the 5 % x margins of a plot with bars
   EXPECT_NE(with.get(x1, y), c);
 }
 

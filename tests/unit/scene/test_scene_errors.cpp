@@ -285,3 +285,21 @@ TEST(SceneErrors, MutuallyExclusiveKeys) {
                                                       "kind = \"balance\"\nexperiment = 1"),
                      {"key 'post.metric[1].experiment': kind 'balance' has no experiment value"});
 }
+
+TEST(SceneErrors, SymmetryPlanes) {
+  const std::string run = "[run]\n";
+  Scene s = parse_scene(replaced(kContractScene, run, run + "symmetry = \"xy\"\n"), "test.toml");
+  EXPECT_TRUE(s.run.symmetry[0] && s.run.symmetry[1] && !s.run.symmetry[2]);
+  Scene a = parse_scene(replaced(kContractScene, run, run + "symmetry = [\"x\", \"y\"]\n"),
+                        "test.toml");
+  EXPECT_EQ(a.run.symmetry, s.run.symmetry);
+  EXPECT_EQ(parse_scene(s.resolved_toml(), "again").run, s.run); // written and read back
+  EXPECT_SCENE_ERROR(replaced(kContractScene, run, run + "symmetry = \"xq\"\n"),
+                     {"key 'run.symmetry' = \"xq\"", "not an axis letter: 'q'"});
+  EXPECT_SCENE_ERROR(replaced(kContractScene, run, run + "symmetry = \"xx\"\n"),
+                     {"key 'run.symmetry'", "axis x twice"});
+  EXPECT_SCENE_ERROR(replaced(kContractScene, run,
+                              run + "symmetry = [\"z\"]\nperiodic = \"z\"\nperiodic_min = [0, 0, "
+                                    "0]\nperiodic_max = [1, 1, 1]\n"),
+                     {"key 'run.symmetry'", "axis z is also periodic"});
+}
