@@ -27,7 +27,7 @@ const Shear kShear[] = {{"sxy", 0, 1}, {"sxz", 0, 2}, {"syz", 1, 2}};
 } // namespace
 
 ParticleStore unfold_symmetry(const ParticleStore& ps, const RunSpec& run) {
-  const int sm = int(run.symmetry[0]) | int(run.symmetry[1]) << 1 | int(run.symmetry[2]) << 2;
+  const int sm = run.symmetry_mask();
   ParticleStore out = ps;
   if (!sm || ps.size() == 0) return out;
   const std::uint64_t n = ps.size();

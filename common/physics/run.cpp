@@ -68,6 +68,13 @@ void truncate_csv(const std::string& path, std::int64_t step) {
   write_text_atomic(path, out);
 }
 
+// Whether the solver's store holds its own particles only (one process, no mirror images),
+// so that it can be written or measured as it is; otherwise gather() (collective with MPI)
+// gives the state one process would write.
+bool store_is_state(const Solver& s) {
+  return !s.comm().distributed() && s.particles().size() == s.owned_count();
+}
+
 // Writes the state with p, c and T evaluated at the end-of-step (rho, e), leaving the
 // solver's own values (used by the next step) untouched.
 void write_output(Solver& s, const std::string& path) {
@@ -89,9 +96,9 @@ void write_output(Solver& s, const std::string& path) {
   s.refresh_output_fields();
   ps.meta.time = s.time();
   ps.meta.step = s.step_count();
-  if (!s.comm().distributed() && ps.size() == s.owned_count()) {
+  if (store_is_state(s)) {
     write_particles(path, ps, kWrite);
-  } else { // gathered onto rank 0 (or, on one process, without its mirror images), which writes // gathered onto rank 0, which writes
+  } else { // gathered onto rank 0, which writes
     ParticleStore all = s.gather();
     if (s.comm().rank() == 0) write_particles(path, all, kWrite);
   }
@@ -192,11 +199,11 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
     for (std::size_t b = 0; b < retired.size(); ++b)
       if (retired[b]) A["run.retired." + solver.particles().meta.body_names[b]] = 1;
     flush_csv();
-    if (comm.distributed() || solver.particles().size() != solver.owned_count()) {
+    if (store_is_state(solver)) {
+      write_particles(ckpt, solver.particles(), kWrite | kCheckpoint);
+    } else {
       ParticleStore all = solver.gather();
       if (root) write_particles(ckpt, all, kWrite | kCheckpoint);
-    } else {
-      write_particles(ckpt, solver.particles(), kWrite | kCheckpoint);
     }
     A.erase("solver.restart");
   };
@@ -233,10 +240,10 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
           mine.keep(own);
           write_particles(opt.out_dir + "/failed_state_rank" + std::to_string(comm.rank()) + ".h5",
                           mine, kWrite);
-        } else if (solver.particles().size() != solver.owned_count()) {
-          write_particles(opt.out_dir + "/failed_state.h5", solver.gather(), kWrite);
-        } else {
+        } else if (store_is_state(solver)) {
           write_particles(opt.out_dir + "/failed_state.h5", solver.particles(), kWrite);
+        } else { // one process with mirror images: gather() is local here
+          write_particles(opt.out_dir + "/failed_state.h5", solver.gather(), kWrite);
         }
       } catch (...) {
       }
@@ -267,10 +274,10 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
         ParticleStore all = solver.gather();
         if (root) v = opt.stop_metric(all);
         comm.broadcast(&v, sizeof v);
-      } else if (solver.particles().size() != solver.owned_count()) {
-        v = opt.stop_metric(solver.gather()); // without the mirror images
-      } else {
+      } else if (store_is_state(solver)) {
         v = opt.stop_metric(solver.particles());
+      } else { // without the mirror images
+        v = opt.stop_metric(solver.gather());
       }
       const bool calm = !std::isnan(last_probe) && std::isfinite(v) && v > 0 &&
                         std::fabs(v - last_probe) <= stop->tolerance * v;

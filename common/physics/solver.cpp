@@ -142,10 +142,10 @@ template <bool PER> inline void min_image(const PairConsts& K, double& dx, doubl
 // M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij, which makes L exact for a linear velocity
 // field wherever the neighbourhood spans three dimensions, free surfaces included. Guard: where
 // M_i is singular or ill-conditioned (a few neighbours, a sheet or a string of particles:
-// ||M|| ||M^-1|| (Frobenius) above kCorrMaxCond, where 3 is a full sphere and about 3.7 a flat
-// face, an edge or a corner) the plain L is kept. Returns whether L was corrected.
+// ||M|| ||M^-1|| (Frobenius) above kCorrMaxCond; by hand, 3 for a full neighbourhood and
+// about 3.7 for the diagonal M of an ideal flat face, edge or corner) the plain L is kept.
 constexpr double kCorrMaxCond = 12.0;
-inline bool correct_gradient(double (&L)[3][3], const double (&M)[3][3]) {
+inline void correct_gradient(double (&L)[3][3], const double (&M)[3][3]) {
   const double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1];
   const double c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2];
   const double c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
@@ -154,7 +154,7 @@ inline bool correct_gradient(double (&L)[3][3], const double (&M)[3][3]) {
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b)
       nM += M[a][b] * M[a][b];
-  if (!(det > 1e-12 * nM * std::sqrt(nM))) return false;
+  if (!(det > 1e-12 * nM * std::sqrt(nM))) return;
   const double id = 1.0 / det;
   const double Mi[3][3] = {{c00 * id, (M[0][2] * M[2][1] - M[0][1] * M[2][2]) * id,
                             (M[0][1] * M[1][2] - M[0][2] * M[1][1]) * id},
@@ -166,7 +166,7 @@ inline bool correct_gradient(double (&L)[3][3], const double (&M)[3][3]) {
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b)
       nI += Mi[a][b] * Mi[a][b];
-  if (!(nM * nI <= kCorrMaxCond * kCorrMaxCond)) return false;
+  if (!(nM * nI <= kCorrMaxCond * kCorrMaxCond)) return;
   double C[3][3];
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b)
@@ -174,7 +174,6 @@ inline bool correct_gradient(double (&L)[3][3], const double (&M)[3][3]) {
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b)
       L[a][b] = C[a][b];
-  return true;
 }
 
 // The fused pass: velocity gradient, continuity, momentum, energy sum B, XSPH; with CORR (only
@@ -348,8 +347,9 @@ using ForceFn = std::uint64_t (*)(const Solver::Ptrs&, const PairConsts&, const 
 using EnergyFn = void (*)(const Solver::Ptrs&, const PairConsts&, const NeighbourGrid&);
 
 template <int Bits> ForceFn force_entry() {
-  return &force_loop < bool(Bits & 1), bool(Bits & 2), bool(Bits & 4), bool(Bits & 8),
-         bool(Bits & 16), bool(Bits & 32), bool(Bits & 64) && bool(Bits & 1) > ;
+  constexpr bool corr = (Bits & 64) && (Bits & 1); // the correction only with strength
+  return &force_loop<bool(Bits & 1), bool(Bits & 2), bool(Bits & 4), bool(Bits & 8),
+                     bool(Bits & 16), bool(Bits & 32), corr>;
 }
 template <int Bits> EnergyFn energy_entry() {
   return &energy_loop<bool(Bits & 1), bool(Bits & 2), bool(Bits & 4), bool(Bits & 8),

@@ -18,9 +18,6 @@
 namespace sph {
 
 namespace {
-int symmetry_mask(const RunSpec& r) {
-  return int(r.symmetry[0]) | int(r.symmetry[1]) << 1 | int(r.symmetry[2]) << 2;
-}
 // Tensor components in the order xx, yy, zz, xy, xz, yz: the axes each one mixes.
 constexpr int kTa[6] = {0, 1, 2, 0, 0, 1}, kTb[6] = {0, 1, 2, 1, 2, 2};
 } // namespace
@@ -28,7 +25,7 @@ constexpr int kTa[6] = {0, 1, 2, 0, 0, 1}, kTb[6] = {0, 1, 2, 1, 2, 2};
 // Particles must start on the model's side, at least a quarter spacing off each plane (a
 // particle on a plane would sit on its own image).
 void Solver::check_symmetry_side() const {
-  const int sm = symmetry_mask(scene_.run);
+  const int sm = scene_.run.symmetry_mask();
   if (!sm) return;
   const Ptrs& P = *p_;
   const double* c[3] = {P.x, P.y, P.z};
@@ -52,7 +49,7 @@ void Solver::check_symmetry_side() const {
 // A particle that has drifted through a plane is put back as its own image (the mirrored
 // motion of its image on the other side, which by symmetry is what crossed into the model).
 void Solver::reflect_crossed() {
-  const int sm = symmetry_mask(scene_.run);
+  const int sm = scene_.run.symmetry_mask();
   if (!sm) return;
   Ptrs& P = *p_;
   double* c[3] = {P.x, P.y, P.z};
@@ -75,7 +72,7 @@ void Solver::make_mirrors(double cutoff) {
   mirror_src_.clear();
   mirror_mask_.clear();
   mirror_from_ = ps_.size();
-  const int sm = symmetry_mask(scene_.run);
+  const int sm = scene_.run.symmetry_mask();
   if (!sm) return;
   {
     const Ptrs& P = *p_;

@@ -123,7 +123,11 @@ struct RunSpec {
   /// symmetry_point normal to each axis named; mirror images stand in for the rest.
   std::array<bool, 3> symmetry{false, false, false};
   Vec3 symmetry_point{};
-  bool any_symmetry() const { return symmetry[0] || symmetry[1] || symmetry[2]; }
+  /// The planes as bits: bit a set when the plane normal to axis a is one.
+  int symmetry_mask() const {
+    return int(symmetry[0]) | int(symmetry[1]) << 1 | int(symmetry[2]) << 2;
+  }
+  bool any_symmetry() const { return symmetry_mask() != 0; }
   double domain_margin = 0.5; ///< m: particles beyond bbox(initial) + margin are removed
   bool quiet_skipping = true; ///< skip quiet particles (bit-identical results)
   std::string integrator = "leapfrog";

@@ -629,38 +629,32 @@ private:
         r.quantity_or("checkpoint_interval", dim::time, run.checkpoint_interval, kNonNegative);
     run.checkpoint_wall =
         r.quantity_or("checkpoint_wall", dim::time, run.checkpoint_wall, kPositive);
-    // An array of distinct axes ("x", "y", "z") into `flags`; whether any was named.
+    // Distinct axes, as an array ["x", "z"] or the short form "xz" (handy in --set), into
+    // `flags`; whether any was named.
     auto read_axes = [&](const char* key, std::array<bool, 3>& flags) {
-      bool any = false;
-      if (const toml::node* pn = r.get(key)) {
-        if (const auto* str = pn->as_string()) { // the short form "xz" (handy in --set)
-          for (char ch : str->get()) {
-            const int k = ch - 'x';
-            if (k < 0 || k > 2)
-              fail(pn, "key '" + r.key(key) + "' = " + show(*pn) +
-                           ": not an axis letter: '" + std::string(1, ch) +
-                           "' (use x, y and z, e.g. \"xy\" or [\"x\", \"y\"])");
-            if (flags[k]) fail(pn, "key '" + r.key(key) + "' = " + show(*pn) + ": axis " +
-                                       std::string(1, ch) + " twice");
-            flags[k] = true;
-            any = true;
-          }
-          return any;
-        }
-        const toml::array* a = pn->as_array();
-        if (!a)
-          type_error(*pn, r.key(key), "an array of axes such as [\"x\", \"z\"] (or \"xz\")");
-        for (size_t i = 0; i < a->size(); ++i) {
-          std::string ax =
-              read_choice(*a->get(i), r.key(key) + "[" + std::to_string(i) + "]", kAxes);
-          int k = ax[0] - 'x';
-          if (flags[k])
-            fail(pn, "key '" + r.key(key) + "' = " + show(*pn) + ": axis " + ax + " twice");
-          flags[k] = true;
-          any = true;
-        }
+      const toml::node* pn = r.get(key);
+      if (!pn) return false;
+      std::string axes;
+      if (const auto* str = pn->as_string()) {
+        axes = str->get();
+        for (char ch : axes)
+          if (ch < 'x' || ch > 'z')
+            fail(pn, "key '" + r.key(key) + "' = " + show(*pn) + ": not an axis letter: '" +
+                         std::string(1, ch) + "' (use x, y and z, e.g. \"xy\" or [\"x\", \"y\"])");
+      } else if (const toml::array* a = pn->as_array()) {
+        for (size_t i = 0; i < a->size(); ++i)
+          axes += read_choice(*a->get(i), r.key(key) + "[" + std::to_string(i) + "]", kAxes);
+      } else {
+        type_error(*pn, r.key(key), "an array of axes such as [\"x\", \"z\"] (or \"xz\")");
       }
-      return any;
+      for (char ch : axes) {
+        const int k = ch - 'x';
+        if (flags[k])
+          fail(pn, "key '" + r.key(key) + "' = " + show(*pn) + ": axis " + std::string(1, ch) +
+                       " twice");
+        flags[k] = true;
+      }
+      return !axes.empty();
     };
     const bool any_periodic = read_axes("periodic", run.periodic);
     read_axes("symmetry", run.symmetry);
