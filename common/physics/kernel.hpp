@@ -73,21 +73,18 @@ inline void kernel_pair(double r, double h, double& w, double& dw) {
 }
 
 /// Fused W and the gradient factor F = (1/r) dW/dr (grad_i W_ij = x_ij * F), finite at r = 0.
+/// Both are 0 at and beyond the support. Written without branches (both pieces are evaluated and
+/// one is selected) so that loops over neighbours calling it vectorise.
 inline void kernel_pair_F(double r, double h, double& w, double& F) {
   const double ih = 1.0 / h;
   const double q = r * ih;
   const double s = kernel_norm3 * ih * ih * ih;
-  if (q < 1.0) {
-    w = s * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
-    F = s * ih * ih * (-2.0 + 1.5 * q);
-  } else if (q < 2.0) {
-    const double t = 2.0 - q;
-    w = s * (t * t * t) * (1.0 / 6.0);
-    F = -0.5 * s * ih * ih * t * t / q;
-  } else {
-    w = 0.0;
-    F = 0.0;
-  }
+  const double t = 2.0 - q;
+  const double w1 = 2.0 / 3.0 - q * q + 0.5 * q * q * q, F1 = -2.0 + 1.5 * q;
+  const double w2 = (t * t * t) * (1.0 / 6.0);
+  const double F2 = -0.5 * t * t / (q > 1.0 ? q : 1.0); // no division by 0 in the unused piece
+  w = q < 1.0 ? s * w1 : (q < 2.0 ? s * w2 : 0.0);
+  F = q < 1.0 ? s * ih * ih * F1 : (q < 2.0 ? s * ih * ih * F2 : 0.0);
 }
 
 } // namespace sph

@@ -152,15 +152,19 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
     const int t = omp_get_thread_num();
     auto& B = buf[t];
     auto& Pc = pieces[t];
+    // The candidates of a cell (the particles of its 27 neighbour cells, in list order),
+    // gathered once per cell into contiguous arrays that every particle of the cell scans.
+    std::vector<double> cx, cy, cz;
+    std::vector<std::uint32_t> cj;
 #pragma omp for schedule(dynamic, 16)
     for (std::int64_t cell = 0; cell < ncells; ++cell) {
       const std::uint64_t key = cell_keys_[cell];
       const std::int64_t ci[3] = {std::int64_t(key & 0x1FFFFF) - kBias,
                                   std::int64_t((key >> 21) & 0x1FFFFF) - kBias,
                                   std::int64_t(key >> 42) - kBias};
-      std::uint64_t lo[27], hi[27];
       std::uint64_t seen[27];
-      int nr = 0, nseen = 0;
+      int nseen = 0;
+      cx.clear(), cy.clear(), cz.clear(), cj.clear();
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
@@ -175,27 +179,39 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
             seen[nseen++] = k;
             std::int64_t cc = k == key ? cell : find_cell(k);
             if (cc < 0) continue;
-            lo[nr] = cell_start_[cc];
-            hi[nr] = cell_start_[cc + 1];
-            ++nr;
+            for (std::uint64_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
+              const std::uint32_t j = order_[s];
+              cx.push_back(x[j]), cy.push_back(y[j]), cz.push_back(z[j]), cj.push_back(j);
+            }
           }
+      const std::uint64_t nc = cj.size();
       for (std::uint64_t s0 = cell_start_[cell]; s0 < cell_start_[cell + 1]; ++s0) {
         const std::uint32_t i = order_[s0];
         if (i >= n_lists) continue;
         const double xi = x[i], yi = y[i], zi = z[i];
         const std::uint64_t at = B.size();
-        for (int r = 0; r < nr; ++r)
-          for (std::uint64_t s = lo[r]; s < hi[r]; ++s) {
-            const std::uint32_t j = order_[s];
-            double rx = xi - x[j], ry = yi - y[j], rz = zi - z[j];
-            if (per) {
-              if (L[0] > 0) rx -= L[0] * std::nearbyint(rx / L[0]);
-              if (L[1] > 0) ry -= L[1] * std::nearbyint(ry / L[1]);
-              if (L[2] > 0) rz -= L[2] * std::nearbyint(rz / L[2]);
-            }
-            if (rx * rx + ry * ry + rz * rz < c2 && j != i) B.push_back(j);
+        B.resize(at + nc);
+        std::uint32_t* out = B.data() + at;
+        std::uint64_t m = 0;
+        if (per) {
+          for (std::uint64_t s = 0; s < nc; ++s) {
+            double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
+            if (L[0] > 0) rx -= L[0] * std::nearbyint(rx / L[0]);
+            if (L[1] > 0) ry -= L[1] * std::nearbyint(ry / L[1]);
+            if (L[2] > 0) rz -= L[2] * std::nearbyint(rz / L[2]);
+            out[m] = cj[s];
+            m += (rx * rx + ry * ry + rz * rz < c2) & (cj[s] != i);
           }
-        count[i] = std::uint32_t(B.size() - at);
+        } else {
+          // Branch-free: every candidate is written, the count advances only for neighbours.
+          for (std::uint64_t s = 0; s < nc; ++s) {
+            const double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
+            out[m] = cj[s];
+            m += (rx * rx + ry * ry + rz * rz < c2) & (cj[s] != i);
+          }
+        }
+        B.resize(at + m);
+        count[i] = std::uint32_t(m);
         Pc.push_back({i, at});
       }
     }

@@ -341,10 +341,12 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
   const double pair_evals = comm.sum(double(solver.pair_evaluations()));
   if (opt.verbose && root) {
     std::printf("sphsolve: %s at t = %.6g us after %lld steps (%lld this run) in %.1f s: "
-                "%.3g particle-steps/s, %llu particles, %.3g pair evaluations\n",
+                "%.3g particle-steps/s, %llu particles, %.3g pair evaluations, %llu list "
+                "rebuilds\n",
                 sum.interrupted ? "interrupted" : "finished", sum.time * 1e6,
                 (long long)solver.step_count(), (long long)sum.steps, sum.wall_seconds,
-                sum.particle_steps_per_second, (unsigned long long)sum.particles, pair_evals);
+                sum.particle_steps_per_second, (unsigned long long)sum.particles, pair_evals,
+                (unsigned long long)solver.list_rebuilds());
     std::printf("sphsolve: mass %.9g kg, momentum (%.6g, %.6g, %.6g) kg m/s, energy kin %.6g J "
                 "int %.6g J total %.9g J; removed %llu particles\n",
                 d.mass, d.px, d.py, d.pz, d.e_kin, d.e_int, d.e_total(),

@@ -66,20 +66,20 @@ struct PairConsts {
 };
 
 template <bool STR, bool AS, bool PER, bool IFC> struct PairTerm {
-  // Traction t = T_ij grad_i W_ij of the momentum bracket, plus mu for the time step.
+  // Traction t = T_ij grad_i W_ij of the momentum bracket, plus mu for the time step. The
+  // bracket is T_ij = s_i + s_j - Pi_ij I with s = (S - p I)/rho^2 from the packed rows.
   static inline void eval(const Solver::Ptrs& P, const PairConsts& K, std::uint64_t i,
-                          std::uint32_t j, double dx, double dy, double dz, double r2, double hij,
-                          double w, double gx, double gy, double gz, double vijx, double vijy,
-                          double vijz, double& tx, double& ty, double& tz, double& mu_out) {
+                          std::uint32_t j, const PairIn& qi, const PairIn& qj, double dx, double dy,
+                          double dz, double r2, double hij, double w, double gx, double gy,
+                          double gz, double vijx, double vijy, double vijz, double& tx, double& ty,
+                          double& tz, double& mu_out) {
+    // Branch-free so that the loops over neighbours vectorise: mu = 0 (and so Pi = 0) for
+    // receding pairs.
     const double vdotr = vijx * dx + vijy * dy + vijz * dz;
-    double Pi = 0.0;
-    mu_out = 0.0;
-    if (vdotr < 0.0) {
-      const double mu = hij * vdotr / (r2 + K.eta2 * hij * hij);
-      Pi = (-K.alpha * 0.5 * (P.cs[i] + P.cs[j]) * mu + K.beta * mu * mu) /
-           (0.5 * (P.rhop[i] + P.rhop[j]));
-      mu_out = mu;
-    }
+    const double mu = std::min(vdotr, 0.0) * hij / (r2 + K.eta2 * hij * hij);
+    const double Pi =
+        (-K.alpha * 0.5 * (qi.cs + qj.cs) * mu + K.beta * mu * mu) / (0.5 * (qi.rho + qj.rho));
+    mu_out = mu;
     if constexpr (IFC) {
       const int bi = P.body[i], bj = P.body[j];
       if (bi != bj && K.pressure_only[bi * K.nb + bj]) {
@@ -94,37 +94,52 @@ template <bool STR, bool AS, bool PER, bool IFC> struct PairTerm {
         if (r2 < d * d && r2 > 0.0) {
           const double r = std::sqrt(r2);
           const double f = std::min(K.bulk[P.mat[i]], K.bulk[P.mat[j]]) * d * (d - r);
-          const double c = f / (r * P.m[i] * P.m[j]);
+          const double c = f / (r * qi.m * qj.m);
           tx += c * dx;
           ty += c * dy;
           tz += c * dz;
         }
         return;
       }
+    } else {
+      (void)i, (void)j;
     }
-    const double iso = -(P.Pr[i] + P.Pr[j] + Pi);
-    double Txx = iso, Tyy = iso, Tzz = iso, Txy = 0, Txz = 0, Tyz = 0;
+    double Txx = qi.s[0] + qj.s[0] - Pi;
     if constexpr (STR) {
-      Txx += P.Sr[0][i] + P.Sr[0][j];
-      Tyy += P.Sr[1][i] + P.Sr[1][j];
-      Tzz += P.Sr[2][i] + P.Sr[2][j];
-      Txy += P.Sr[3][i] + P.Sr[3][j];
-      Txz += P.Sr[4][i] + P.Sr[4][j];
-      Tyz += P.Sr[5][i] + P.Sr[5][j];
-    }
-    if constexpr (AS) {
-      const double f = artificial_stress_factor(w, 0.5 * (P.wdp[i] + P.wdp[j]), K.as_n);
-      Txx += (P.R[0][i] + P.R[0][j]) * f;
-      Tyy += (P.R[1][i] + P.R[1][j]) * f;
-      Tzz += (P.R[2][i] + P.R[2][j]) * f;
-      Txy += (P.R[3][i] + P.R[3][j]) * f;
-      Txz += (P.R[4][i] + P.R[4][j]) * f;
-      Tyz += (P.R[5][i] + P.R[5][j]) * f;
+      double Tyy = qi.s[1] + qj.s[1] - Pi, Tzz = qi.s[2] + qj.s[2] - Pi;
+      double Txy = qi.s[3] + qj.s[3], Txz = qi.s[4] + qj.s[4], Tyz = qi.s[5] + qj.s[5];
+      if constexpr (AS) {
+        const double f = artificial_stress_factor(w, 0.5 * (P.wdp[i] + P.wdp[j]), K.as_n);
+        Txx += (P.R[0][i] + P.R[0][j]) * f;
+        Tyy += (P.R[1][i] + P.R[1][j]) * f;
+        Tzz += (P.R[2][i] + P.R[2][j]) * f;
+        Txy += (P.R[3][i] + P.R[3][j]) * f;
+        Txz += (P.R[4][i] + P.R[4][j]) * f;
+        Tyz += (P.R[5][i] + P.R[5][j]) * f;
+      }
+      tx = Txx * gx + Txy * gy + Txz * gz;
+      ty = Txy * gx + Tyy * gy + Tyz * gz;
+      tz = Txz * gx + Tyz * gy + Tzz * gz;
+    } else {
+      // Without strength s is isotropic (s[0] = -p/rho^2); artificial stress still brings a
+      // tensor of its own.
+      if constexpr (AS) {
+        const double f = artificial_stress_factor(w, 0.5 * (P.wdp[i] + P.wdp[j]), K.as_n);
+        const double Tyy = Txx + (P.R[1][i] + P.R[1][j]) * f;
+        const double Tzz = Txx + (P.R[2][i] + P.R[2][j]) * f;
+        const double Txy = (P.R[3][i] + P.R[3][j]) * f, Txz = (P.R[4][i] + P.R[4][j]) * f,
+                     Tyz = (P.R[5][i] + P.R[5][j]) * f;
+        Txx += (P.R[0][i] + P.R[0][j]) * f;
+        tx = Txx * gx + Txy * gy + Txz * gz;
+        ty = Txy * gx + Tyy * gy + Tyz * gz;
+        tz = Txz * gx + Tyz * gy + Tzz * gz;
+      } else {
+        tx = Txx * gx;
+        ty = Txx * gy;
+        tz = Txx * gz;
+      }
     }
     (void)dx;
-    tx = Txx * gx + Txy * gy + Txz * gz;
-    ty = Txy * gx + Tyy * gy + Tyz * gz;
-    tz = Txz * gx + Tyz * gy + Tzz * gz;
   }
 };
 
@@ -176,6 +191,38 @@ inline void correct_gradient(double (&L)[3][3], const double (&M)[3][3]) {
       L[a][b] = C[a][b];
 }
 
+// SIMD width of the pair loops (doubles): neighbour lists are compacted and padded to it.
+constexpr std::uint32_t kLanes = 8;
+
+// i's list compacted to the neighbours within the kernel support (the list also holds those in
+// the skin), into `jl`; returns their count. With PAD the list is padded to a multiple of kLanes
+// with the dummy row `dummy` (the packed row after the last: far away, massless, so every term
+// it brings is an exact zero), so the vectorised loop runs without a scalar remainder. The
+// buffer is per thread and only grows.
+template <bool PER, bool VH, bool PAD>
+inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const std::uint32_t* idx,
+                                  std::uint64_t b, std::uint64_t e, const PairIn& qi,
+                                  std::uint32_t dummy, std::vector<std::uint32_t>& jl) {
+  if (jl.size() < e - b + kLanes) jl.resize(e - b + kLanes);
+  std::uint32_t* out = jl.data();
+  std::uint32_t n = 0;
+  for (std::uint64_t k = b; k < e; ++k) {
+    const std::uint32_t j = idx[k];
+    double dx = qi.x - Q[j].x, dy = qi.y - Q[j].y, dz = qi.z - Q[j].z;
+    min_image<PER>(K, dx, dy, dz);
+    const double hij = VH ? 0.5 * (qi.h + Q[j].h) : qi.h;
+    out[n] = j;
+    n += dx * dx + dy * dy + dz * dz < 4.0 * hij * hij;
+  }
+  if constexpr (PAD) {
+    for (std::uint32_t k = n; k % kLanes; ++k)
+      out[k] = dummy;
+  } else {
+    (void)dummy;
+  }
+  return n;
+}
+
 // The fused pass: velocity gradient, continuity, momentum, energy sum B, XSPH; with CORR (only
 // instantiated with STR) the velocity gradient driving the stress rate is normalised.
 template <bool STR, bool AS, bool PER, bool IFC, bool XS, bool VH, bool CORR = false>
@@ -183,9 +230,13 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
                          const std::vector<MaterialParams>& mats) {
   const std::uint64_t* off = g.offsets();
   const std::uint32_t* idx = g.indices();
+  const PairIn* Q = P.q;
+  constexpr bool pad = !AS && !IFC; // those read unpacked columns, which have no dummy row
+  const std::uint32_t dummy = std::uint32_t(P.nt);
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(dynamic, 128) reduction(+ : pairs)
   for (std::uint64_t i = 0; i < P.n; ++i) {
+    static thread_local std::vector<std::uint32_t> jl;
     if (!P.active[i]) {
       P.ax[i] = P.ay[i] = P.az[i] = 0.0;
       P.drho[i] = 0.0;
@@ -199,74 +250,132 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
       if constexpr (XS) P.xsx[i] = P.xsy[i] = P.xsz[i] = 0.0;
       continue;
     }
-    const double xi = P.x[i], yi = P.y[i], zi = P.z[i];
-    const double vxi = P.vpx[i], vyi = P.vpy[i], vzi = P.vpz[i];
-    const double hi = P.hp[i], rhoi = P.rhop[i];
-    double L00 = 0, L01 = 0, L02 = 0, L10 = 0, L11 = 0, L12 = 0, L20 = 0, L21 = 0, L22 = 0;
-    double divv = 0;
-    double ax = 0, ay = 0, az = 0, B = 0, mumax = 0, xsx = 0, xsy = 0, xsz = 0;
-    double M00 = 0, M01 = 0, M02 = 0, M10 = 0, M11 = 0, M12 = 0, M20 = 0, M21 = 0, M22 = 0;
-    const std::uint64_t pairs0 = pairs;
-    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::uint32_t j = idx[k];
-      double dx = xi - P.x[j], dy = yi - P.y[j], dz = zi - P.z[j];
-      min_image<PER>(K, dx, dy, dz);
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      const double hij = VH ? 0.5 * (hi + P.hp[j]) : hi;
-      if (r2 >= 4.0 * hij * hij) continue;
-      ++pairs;
-      const double r = std::sqrt(r2);
-      double w, F;
-      kernel_pair_F(r, hij, w, F);
-      const double gx = dx * F, gy = dy * F, gz = dz * F;
-      const double vijx = vxi - P.vpx[j], vijy = vyi - P.vpy[j], vijz = vzi - P.vpz[j];
-      const double mj = P.m[j];
-      const double Vj = mj / P.rhop[j];
-      if constexpr (STR) {
-        L00 -= Vj * vijx * gx;
-        L01 -= Vj * vijx * gy;
-        L02 -= Vj * vijx * gz;
-        L10 -= Vj * vijy * gx;
-        L11 -= Vj * vijy * gy;
-        L12 -= Vj * vijy * gz;
-        L20 -= Vj * vijz * gx;
-        L21 -= Vj * vijz * gy;
-        L22 -= Vj * vijz * gz;
-        if constexpr (CORR) {
-          M00 -= Vj * dx * gx;
-          M01 -= Vj * dx * gy;
-          M02 -= Vj * dx * gz;
-          M10 -= Vj * dy * gx;
-          M11 -= Vj * dy * gy;
-          M12 -= Vj * dy * gz;
-          M20 -= Vj * dz * gx;
-          M21 -= Vj * dz * gy;
-          M22 -= Vj * dz * gz;
+    const PairIn& qi = Q[i];
+    const double xi = qi.x, yi = qi.y, zi = qi.z;
+    const double vxi = qi.vx, vyi = qi.vy, vzi = qi.vz;
+    const double hi = qi.h, rhoi = qi.rho;
+    const std::uint32_t np =
+        compact_list<PER, VH, pad>(Q, K, idx, off[i], off[i + 1], qi, dummy, jl);
+    const std::uint32_t* J = jl.data();
+    // Per-lane partial sums, reduced in a fixed order after the loop; lane l takes the list
+    // entries l, l + kLanes, ... (with `pad`; else every entry goes to lane 0).
+    enum {
+      kL00,
+      kL01,
+      kL02,
+      kL10,
+      kL11,
+      kL12,
+      kL20,
+      kL21,
+      kL22,
+      kM00,
+      kM01,
+      kM02,
+      kM10,
+      kM11,
+      kM12,
+      kM20,
+      kM21,
+      kM22,
+      kDV,
+      kAX,
+      kAY,
+      kAZ,
+      kBB,
+      kXX,
+      kXY,
+      kXZ,
+      kMU,
+      kNACC
+    };
+    alignas(64) double acc[kNACC][kLanes] = {};
+    constexpr std::uint32_t W = pad ? kLanes : 1; // lanes: entries of the list per block
+    const std::uint32_t nk = (np + W - 1) / W * W;
+    for (std::uint32_t b = 0; b < nk; b += W) {
+#pragma omp simd
+      for (std::uint32_t l = 0; l < W; ++l) {
+        const std::uint32_t k = b + l;
+        const std::uint32_t j = J[k];
+        const PairIn& qj = Q[j];
+        double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
+        min_image<PER>(K, dx, dy, dz);
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        const double hij = VH ? 0.5 * (hi + qj.h) : hi;
+        const double r = std::sqrt(r2);
+        double w, F;
+        kernel_pair_F(r, hij, w, F);
+        const double gx = dx * F, gy = dy * F, gz = dz * F;
+        const double vijx = vxi - qj.vx, vijy = vyi - qj.vy, vijz = vzi - qj.vz;
+        const double mj = qj.m;
+        const double Vj = mj / qj.rho;
+        if constexpr (STR) {
+          acc[kL00][l] -= Vj * vijx * gx;
+          acc[kL01][l] -= Vj * vijx * gy;
+          acc[kL02][l] -= Vj * vijx * gz;
+          acc[kL10][l] -= Vj * vijy * gx;
+          acc[kL11][l] -= Vj * vijy * gy;
+          acc[kL12][l] -= Vj * vijy * gz;
+          acc[kL20][l] -= Vj * vijz * gx;
+          acc[kL21][l] -= Vj * vijz * gy;
+          acc[kL22][l] -= Vj * vijz * gz;
+          if constexpr (CORR) {
+            acc[kM00][l] -= Vj * dx * gx;
+            acc[kM01][l] -= Vj * dx * gy;
+            acc[kM02][l] -= Vj * dx * gz;
+            acc[kM10][l] -= Vj * dy * gx;
+            acc[kM11][l] -= Vj * dy * gy;
+            acc[kM12][l] -= Vj * dy * gz;
+            acc[kM20][l] -= Vj * dz * gx;
+            acc[kM21][l] -= Vj * dz * gy;
+            acc[kM22][l] -= Vj * dz * gz;
+          }
+        } else {
+          acc[kDV][l] -= Vj * (vijx * gx + vijy * gy + vijz * gz);
         }
-      } else {
-        divv -= Vj * (vijx * gx + vijy * gy + vijz * gz);
-      }
-      double tx, ty, tz, mu;
-      PairTerm<STR, AS, PER, IFC>::eval(P, K, i, j, dx, dy, dz, r2, hij, w, gx, gy, gz, vijx, vijy,
-                                        vijz, tx, ty, tz, mu);
-      mumax = std::max(mumax, -mu);
-      ax += mj * tx;
-      ay += mj * ty;
-      az += mj * tz;
-      B += mj * (P.vpx[j] * tx + P.vpy[j] * ty + P.vpz[j] * tz);
-      if constexpr (XS) {
-        const double f = 2.0 * mj / (rhoi + P.rhop[j]) * w;
-        xsx -= f * vijx;
-        xsy -= f * vijy;
-        xsz -= f * vijz;
+        double tx, ty, tz, mu;
+        PairTerm<STR, AS, PER, IFC>::eval(P, K, i, j, qi, qj, dx, dy, dz, r2, hij, w, gx, gy, gz,
+                                          vijx, vijy, vijz, tx, ty, tz, mu);
+        acc[kMU][l] = std::max(acc[kMU][l], k < np ? -mu : 0.0);
+        acc[kAX][l] += mj * tx;
+        acc[kAY][l] += mj * ty;
+        acc[kAZ][l] += mj * tz;
+        acc[kBB][l] += mj * (qj.vx * tx + qj.vy * ty + qj.vz * tz);
+        if constexpr (XS) {
+          const double f = 2.0 * mj / (rhoi + qj.rho) * w;
+          acc[kXX][l] -= f * vijx;
+          acc[kXY][l] -= f * vijy;
+          acc[kXZ][l] -= f * vijz;
+        }
       }
     }
+    double sum[kNACC];
+    for (int c = 0; c < kNACC; ++c) {
+      double t = acc[c][0];
+      for (std::uint32_t l = 1; l < kLanes; ++l)
+        t = c == kMU ? std::max(t, acc[c][l]) : t + acc[c][l];
+      sum[c] = t;
+    }
+    const double ax = sum[kAX], ay = sum[kAY], az = sum[kAZ], B = sum[kBB], mumax = sum[kMU];
+    const double xsx = sum[kXX], xsy = sum[kXY], xsz = sum[kXZ];
+    double divv = sum[kDV];
+    const double L00 = sum[kL00], L01 = sum[kL01], L02 = sum[kL02], L10 = sum[kL10],
+                 L11 = sum[kL11], L12 = sum[kL12], L20 = sum[kL20], L21 = sum[kL21],
+                 L22 = sum[kL22];
+    const double M00 = sum[kM00], M01 = sum[kM01], M02 = sum[kM02], M10 = sum[kM10],
+                 M11 = sum[kM11], M12 = sum[kM12], M20 = sum[kM20], M21 = sum[kM21],
+                 M22 = sum[kM22];
+    (void)M00, (void)M01, (void)M02, (void)M10, (void)M11, (void)M12, (void)M20, (void)M21,
+        (void)M22;
+    (void)xsx, (void)xsy, (void)xsz, (void)L01, (void)L02, (void)L10, (void)L12, (void)L20,
+        (void)L21;
     P.ax[i] = ax;
     P.ay[i] = ay;
     P.az[i] = az;
     P.B[i] = B;
     P.mumax[i] = mumax;
-    P.lone[i] = pairs == pairs0;
+    P.lone[i] = np == 0;
+    pairs += std::uint64_t(np);
     if constexpr (STR) divv = L00 + L11 + L22;
     // 0 - x (not -x) so that a zero rate is +0, as for skipped particles.
     P.drho[i] = 0.0 - rhoi * divv;
@@ -307,36 +416,53 @@ template <bool STR, bool AS, bool PER, bool IFC, bool XS, bool VH>
 void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid& g) {
   const std::uint64_t* off = g.offsets();
   const std::uint32_t* idx = g.indices();
+  const PairIn* Q = P.q;
+  const AccIn* A = P.qa;
+  constexpr bool pad = !AS && !IFC;
+  const std::uint32_t dummy = std::uint32_t(P.nt);
 #pragma omp parallel for schedule(dynamic, 128)
   for (std::uint64_t i = 0; i < P.n; ++i) {
+    static thread_local std::vector<std::uint32_t> jl;
     if (!P.active[i]) {
       P.Cc[i] = 0.0;
       P.Dd[i] = 0.0;
       continue;
     }
-    const double xi = P.x[i], yi = P.y[i], zi = P.z[i];
-    const double vxi = P.vpx[i], vyi = P.vpy[i], vzi = P.vpz[i];
-    const double hi = P.hp[i];
-    double C = 0, D = 0;
-    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::uint32_t j = idx[k];
-      double dx = xi - P.x[j], dy = yi - P.y[j], dz = zi - P.z[j];
-      min_image<PER>(K, dx, dy, dz);
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      const double hij = VH ? 0.5 * (hi + P.hp[j]) : hi;
-      if (r2 >= 4.0 * hij * hij) continue;
-      const double r = std::sqrt(r2);
-      double w, F;
-      kernel_pair_F(r, hij, w, F);
-      const double gx = dx * F, gy = dy * F, gz = dz * F;
-      const double vijx = vxi - P.vpx[j], vijy = vyi - P.vpy[j], vijz = vzi - P.vpz[j];
-      double tx, ty, tz, mu;
-      PairTerm<STR, AS, PER, IFC>::eval(P, K, i, j, dx, dy, dz, r2, hij, w, gx, gy, gz, vijx, vijy,
-                                        vijz, tx, ty, tz, mu);
-      const double mj = P.m[j];
-      C += mj * (P.ax[j] * tx + P.ay[j] * ty + P.az[j] * tz);
-      D += mj * (P.aox[j] * tx + P.aoy[j] * ty + P.aoz[j] * tz);
+    const PairIn& qi = Q[i];
+    const double xi = qi.x, yi = qi.y, zi = qi.z;
+    const double vxi = qi.vx, vyi = qi.vy, vzi = qi.vz;
+    const double hi = qi.h;
+    const std::uint32_t np =
+        compact_list<PER, VH, pad>(Q, K, idx, off[i], off[i + 1], qi, dummy, jl);
+    const std::uint32_t* J = jl.data();
+    constexpr std::uint32_t W = pad ? kLanes : 1; // as in force_loop
+    const std::uint32_t nk = (np + W - 1) / W * W;
+    alignas(64) double Cl[kLanes] = {}, Dl[kLanes] = {};
+    for (std::uint32_t b = 0; b < nk; b += W) {
+#pragma omp simd
+      for (std::uint32_t l = 0; l < W; ++l) {
+        const std::uint32_t j = J[b + l];
+        const PairIn& qj = Q[j];
+        double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
+        min_image<PER>(K, dx, dy, dz);
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        const double hij = VH ? 0.5 * (hi + qj.h) : hi;
+        const double r = std::sqrt(r2);
+        double w, F;
+        kernel_pair_F(r, hij, w, F);
+        const double gx = dx * F, gy = dy * F, gz = dz * F;
+        const double vijx = vxi - qj.vx, vijy = vyi - qj.vy, vijz = vzi - qj.vz;
+        double tx, ty, tz, mu;
+        PairTerm<STR, AS, PER, IFC>::eval(P, K, i, j, qi, qj, dx, dy, dz, r2, hij, w, gx, gy, gz,
+                                          vijx, vijy, vijz, tx, ty, tz, mu);
+        const AccIn& aj = A[j];
+        Cl[l] += aj.m * (aj.ax * tx + aj.ay * ty + aj.az * tz);
+        Dl[l] += aj.m * (aj.aox * tx + aj.aoy * ty + aj.aoz * tz);
+      }
     }
+    double C = Cl[0], D = Dl[0];
+    for (std::uint32_t l = 1; l < kLanes; ++l)
+      C += Cl[l], D += Dl[l];
     P.Cc[i] = C;
     P.Dd[i] = D;
   }
@@ -714,6 +840,7 @@ void Solver::remove_outside() {
 }
 
 void Solver::rebuild() {
+  ++rebuilds_;
   drop_ghosts();
   Ptrs& P = *p_;
   // Wrap periodic coordinates into the box.
@@ -759,15 +886,51 @@ void Solver::sort_owned(const double* x, const double* y, const double* z, doubl
   bind();
 }
 
+// The lists hold every pair within 2 h_max + skin at the build. A pair can have come within
+// 2 h_max since only if its separation changed by more than the skin, |d_i - d_j| > skin with d
+// the displacements since the build. If every d lies within skin/2 of one common vector c, no
+// pair can have (|d_i - d_j| <= |d_i - c| + |d_j - c|). Taking c as the centre of the bounding box
+// of the displacements (not 0) means that two bodies in uniform relative motion, such as a
+// projectile and its target, rebuild half as often as with c = 0. Mirror images (symmetry planes)
+// have the reflected displacements, so the box is symmetrised along reflected axes.
 bool Solver::needs_rebuild() const {
   const Ptrs& P = *p_;
+  double lo[3], hi[3];
+  {
+    double l0 = 1e300, l1 = 1e300, l2 = 1e300, h0 = -1e300, h1 = -1e300, h2 = -1e300;
+    bool grow = false;
+#pragma omp parallel for reduction(min                                                             \
+                                   : l0, l1, l2) reduction(max                                     \
+                                                           : h0, h1, h2) reduction(||              \
+                                                                                   : grow)
+    for (std::uint64_t i = 0; i < P.n; ++i) {
+      const double dx = P.x[i] - P.xr[i], dy = P.y[i] - P.yr[i], dz = P.z[i] - P.zr[i];
+      l0 = std::min(l0, dx), l1 = std::min(l1, dy), l2 = std::min(l2, dz);
+      h0 = std::max(h0, dx), h1 = std::max(h1, dy), h2 = std::max(h2, dz);
+      if (P.hp[i] > h_max_) grow = true;
+    }
+    if (comm_.any(grow)) return true;
+    lo[0] = l0, lo[1] = l1, lo[2] = l2, hi[0] = h0, hi[1] = h1, hi[2] = h2;
+  }
+  const int sm = scene_.run.symmetry_mask();
+  double c[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = comm_.min(lo[a]);
+    hi[a] = comm_.max(hi[a]);
+    if (!(lo[a] <= hi[a])) lo[a] = hi[a] = 0.0; // no particles
+    if (sm >> a & 1) {
+      const double m = std::max(std::abs(lo[a]), std::abs(hi[a]));
+      lo[a] = -m, hi[a] = m;
+    }
+    c[a] = 0.5 * (lo[a] + hi[a]);
+  }
   const double lim = 0.25 * skin_ * skin_; // (skin/2)^2
   bool need = false;
 #pragma omp parallel for reduction(|| : need)
   for (std::uint64_t i = 0; i < P.n; ++i) {
-    double dx = P.x[i] - P.xr[i], dy = P.y[i] - P.yr[i], dz = P.z[i] - P.zr[i];
+    const double dx = P.x[i] - P.xr[i] - c[0], dy = P.y[i] - P.yr[i] - c[1],
+                 dz = P.z[i] - P.zr[i] - c[2];
     if (dx * dx + dy * dy + dz * dz > lim) need = true;
-    if (P.hp[i] > h_max_) need = true;
   }
   return comm_.any(need);
 }
@@ -897,12 +1060,59 @@ void Solver::force_pass() {
     std::memcpy(P.aoy, P.ay, P.n * sizeof(double));
     std::memcpy(P.aoz, P.az, P.n * sizeof(double));
   }
+  pack_pair_inputs();
   pair_evals_ += ftab[fx](P, K, grid_, mats_);
   if (compatible_) {
     refresh_ghosts(3);
+    pack_accelerations();
     etab[fx & 63](P, K, grid_);
   }
   check_finite_rates();
+}
+
+void Solver::pack_pair_inputs() {
+  Ptrs& P = *p_;
+  const std::uint64_t n = P.nt;
+  if (pk_.size() < n + 1) pk_.resize(n + 1);
+  PairIn* q = pk_.data();
+  // The dummy row that pads neighbour lists (compact_list): far from everything, at rest,
+  // massless, unstressed.
+  q[n] = PairIn{};
+  q[n].x = q[n].y = q[n].z = 1e30;
+  q[n].h = 1.0;
+  q[n].rho = 1.0;
+  const bool str = P.Sr[0] != nullptr;
+#pragma omp parallel for schedule(static)
+  for (std::uint64_t i = 0; i < n; ++i) {
+    PairIn& r = q[i];
+    r.x = P.x[i], r.y = P.y[i], r.z = P.z[i], r.h = P.hp[i];
+    r.vx = P.vpx[i], r.vy = P.vpy[i], r.vz = P.vpz[i], r.m = P.m[i];
+    r.rho = P.rhop[i], r.cs = P.cs[i];
+    const double pr = P.Pr[i];
+    if (str) {
+      r.s[0] = P.Sr[0][i] - pr, r.s[1] = P.Sr[1][i] - pr, r.s[2] = P.Sr[2][i] - pr;
+      r.s[3] = P.Sr[3][i], r.s[4] = P.Sr[4][i], r.s[5] = P.Sr[5][i];
+    } else {
+      r.s[0] = r.s[1] = r.s[2] = -pr;
+      r.s[3] = r.s[4] = r.s[5] = 0.0;
+    }
+  }
+  P.q = q;
+}
+
+void Solver::pack_accelerations() {
+  Ptrs& P = *p_;
+  const std::uint64_t n = P.nt;
+  if (pka_.size() < n + 1) pka_.resize(n + 1);
+  AccIn* a = pka_.data();
+  a[n] = AccIn{}; // the dummy row: massless
+#pragma omp parallel for schedule(static)
+  for (std::uint64_t i = 0; i < n; ++i) {
+    AccIn& r = a[i];
+    r.ax = P.ax[i], r.ay = P.ay[i], r.az = P.az[i];
+    r.aox = P.aox[i], r.aoy = P.aoy[i], r.aoz = P.aoz[i], r.m = P.m[i], r.pad = 0.0;
+  }
+  P.qa = a;
 }
 
 void Solver::check_finite_rates() {

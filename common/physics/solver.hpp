@@ -19,6 +19,9 @@
 
 namespace sph {
 
+struct PairIn; // packed pair-loop inputs (solver_ptrs.hpp)
+struct AccIn;
+
 /// Global sums of the state, for the diagnostics log and the conservation tests.
 struct Diagnostics {
   std::int64_t step = 0;
@@ -89,6 +92,8 @@ public:
   const Scene& scene() const { return scene_; }
   std::uint64_t memory_bytes() const;
   std::uint64_t pair_evaluations() const { return pair_evals_; }
+  /// Neighbour-list builds in this process so far.
+  std::uint64_t list_rebuilds() const { return rebuilds_; }
 
 private:
   void setup_columns();
@@ -116,6 +121,7 @@ private:
   std::string limiter_;
   std::uint64_t n_active_ = 0;
   std::uint64_t pair_evals_ = 0;
+  std::uint64_t rebuilds_ = 0;
   bool initialised_ = false;
   bool prepared_ = false;  ///< prepare() has evaluated every particle once in this process
   bool compatible_ = true; ///< compatible energy update (run.energy_update)
@@ -155,9 +161,9 @@ private:
   // Symmetry planes (symmetry.cpp): mirror images of the owned particles within the list
   // cutoff of the planes (and of their intersections), appended after any MPI ghosts, their
   // state the reflection of their source row's, refreshed with the ghosts.
-  std::uint64_t mirror_from_ = 0;          ///< first mirror row
-  std::vector<std::uint32_t> mirror_src_;  ///< per mirror row: its source (owned) row
-  std::vector<std::uint8_t> mirror_mask_;  ///< per mirror row: reflected axes (bit a = axis a)
+  std::uint64_t mirror_from_ = 0;         ///< first mirror row
+  std::vector<std::uint32_t> mirror_src_; ///< per mirror row: its source (owned) row
+  std::vector<std::uint8_t> mirror_mask_; ///< per mirror row: reflected axes (bit a = axis a)
   void check_symmetry_side() const;
   void reflect_crossed();
   void make_mirrors(double cutoff);
@@ -172,6 +178,10 @@ public:
   struct Ptrs; ///< raw column pointers for the pair loops (solver.cpp)
 private:
   std::unique_ptr<Ptrs> p_;
+  std::vector<PairIn> pk_; ///< packed pair-loop inputs (solver_ptrs.hpp), rebuilt each pass
+  std::vector<AccIn> pka_; ///< packed accelerations for the compatible energy pass
+  void pack_pair_inputs();
+  void pack_accelerations();
 
 public:
   ~Solver();

@@ -6,6 +6,20 @@
 
 namespace sph {
 
+/// Packed per-row inputs of the pair loops, copied once per force pass (owned rows, MPI ghosts
+/// and mirror images alike), so that a neighbour's data is two cache lines instead of a dozen
+/// columns: predicted position, h, predicted velocity, mass; predicted density, sound speed and
+/// the momentum-bracket stress s = (S - p I) / rho^2 (xx, yy, zz, xy, xz, yz).
+struct alignas(64) PairIn {
+  double x, y, z, h, vx, vy, vz, m;
+  double rho, cs, s[6];
+};
+/// Packed accelerations for the second pass of the compatible energy update: the new (a) and
+/// the previous force pass's (ao), and the mass.
+struct alignas(64) AccIn {
+  double ax, ay, az, aox, aoy, aoz, m, pad;
+};
+
 struct Solver::Ptrs {
   std::uint64_t n = 0;  ///< owned particles (the loops run over these)
   std::uint64_t nt = 0; ///< owned + ghost rows
@@ -22,6 +36,8 @@ struct Solver::Ptrs {
   double *vpx, *vpy, *vpz, *rhop, *ep, *hp, *Pr;
   double *aox, *aoy, *aoz, *B, *Dd;
   double *xsx = nullptr, *xsy = nullptr, *xsz = nullptr, *wdp = nullptr;
+  const PairIn* q = nullptr; ///< packed pair inputs, nt rows (set by force_pass)
+  const AccIn* qa = nullptr; ///< packed accelerations, nt rows (compatible energy only)
 };
 
 } // namespace sph
