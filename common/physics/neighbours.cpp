@@ -3,11 +3,15 @@
 #include "common/core/error.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <omp.h>
 #include <string>
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
 
 namespace sph {
 
@@ -203,8 +207,28 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
             m += (rx * rx + ry * ry + rz * rz < c2) & (cj[s] != i);
           }
         } else {
+          std::uint64_t s = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+          // Eight candidates at a time: the same products and sums in the same order as the
+          // scalar loop below (so the same lists), neighbours' indices compress-stored.
+          const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi);
+          const __m512d vc2 = _mm512_set1_pd(c2);
+          const __m256i vi = _mm256_set1_epi32(int(i));
+          for (; s + 8 <= nc; s += 8) {
+            const __m512d rx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx.data() + s));
+            const __m512d ry = _mm512_sub_pd(vy, _mm512_loadu_pd(cy.data() + s));
+            const __m512d rz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz.data() + s));
+            const __m512d r2 = _mm512_add_pd(
+                _mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)), _mm512_mul_pd(rz, rz));
+            const __m256i j8 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cj.data() + s));
+            const __mmask8 k =
+                _mm512_cmp_pd_mask(r2, vc2, _CMP_LT_OQ) & _mm256_cmpneq_epi32_mask(j8, vi);
+            _mm256_mask_compressstoreu_epi32(out + m, k, j8);
+            m += std::uint64_t(std::popcount(unsigned(k)));
+          }
+#endif
           // Branch-free: every candidate is written, the count advances only for neighbours.
-          for (std::uint64_t s = 0; s < nc; ++s) {
+          for (; s < nc; ++s) {
             const double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
             out[m] = cj[s];
             m += (rx * rx + ry * ry + rz * rz < c2) & (cj[s] != i);

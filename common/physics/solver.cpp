@@ -293,7 +293,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
     constexpr std::uint32_t W = pad ? kLanes : 1; // lanes: entries of the list per block
     const std::uint32_t nk = (np + W - 1) / W * W;
     for (std::uint32_t b = 0; b < nk; b += W) {
-#pragma omp simd
+#pragma omp simd simdlen(8)
       for (std::uint32_t l = 0; l < W; ++l) {
         const std::uint32_t k = b + l;
         const std::uint32_t j = J[k];
@@ -439,7 +439,7 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
     const std::uint32_t nk = (np + W - 1) / W * W;
     alignas(64) double Cl[kLanes] = {}, Dl[kLanes] = {};
     for (std::uint32_t b = 0; b < nk; b += W) {
-#pragma omp simd
+#pragma omp simd simdlen(8)
       for (std::uint32_t l = 0; l < W; ++l) {
         const std::uint32_t j = J[b + l];
         const PairIn& qj = Q[j];
