@@ -25,10 +25,11 @@ run_case() { # label scene sets...
       if ($i == "s:") wall = $(i-1);
       if ($i ~ /particle-steps\/s/) ps = $(i-1);
       if ($i == "pair") pairs = $(i-1);
+      if ($i == "stepping") { st = $(i+1); sps = $(i+3); }
     }
     gsub(/[()]/, "", steps);
-    printf "%-34s %9d particles %6d steps %8.1f s  %9.3g particle-steps/s  %9.3g pairs/s  %6.0f B/particle (peak RSS)\n",
-      label, n, steps, wall, ps, pairs / wall, mem * 1024 / n }'
+    printf "%-34s %9d particles %6d steps %8.1f s  %9.3g particle-steps/s  %9.3g pairs/s  %6.0f B/particle (peak RSS);  stepping only %7.1f s %9.3g particle-steps/s\n",
+      label, n, steps, wall, ps, pairs / wall, mem * 1024 / n, st, sps }'
   rm -rf "$T/run"
 }
 

@@ -111,13 +111,26 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
   order_.reserve(n);
   for (std::uint64_t i = 0; i < n; ++i)
     if (!(skip && skip[i])) order_.push_back(std::uint32_t(i));
+  // The solver sorts its owned rows by cell before each build, so usually only the appended
+  // ghost and mirror rows are out of order: sort from the first break on and merge (the same
+  // order as sorting everything; the merge is stable).
+  auto sort_by = [&](auto less, bool stable) {
+    auto mid = std::is_sorted_until(order_.begin(), order_.end(), less);
+    if (mid == order_.end()) return;
+    if (stable)
+      std::stable_sort(mid, order_.end(), less);
+    else
+      std::sort(mid, order_.end(), less);
+    std::inplace_merge(order_.begin(), mid, order_.end(), less);
+  };
   if (ids)
-    std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return keys[a] < keys[b] || (keys[a] == keys[b] && ids[a] < ids[b]);
-    });
+    sort_by(
+        [&](std::uint32_t a, std::uint32_t b) {
+          return keys[a] < keys[b] || (keys[a] == keys[b] && ids[a] < ids[b]);
+        },
+        false);
   else
-    std::stable_sort(order_.begin(), order_.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+    sort_by([&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; }, true);
   cell_keys_.clear();
   cell_start_.clear();
   const std::uint64_t m = order_.size();

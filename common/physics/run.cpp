@@ -230,7 +230,10 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
 
   while (solver.time() < t_end && solver.step_count() < scene.run.max_steps) {
     try {
+      const auto s0 = std::chrono::steady_clock::now();
       solver.step();
+      sum.step_seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
     } catch (const RuntimeFailure&) {
       try {
         if (comm.distributed()) { // this rank's own particles; no collective call here
@@ -342,11 +345,12 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
   if (opt.verbose && root) {
     std::printf("sphsolve: %s at t = %.6g us after %lld steps (%lld this run) in %.1f s: "
                 "%.3g particle-steps/s, %llu particles, %.3g pair evaluations, %llu list "
-                "rebuilds\n",
+                "rebuilds; stepping %.2f s, %.3g particle-steps/s\n",
                 sum.interrupted ? "interrupted" : "finished", sum.time * 1e6,
                 (long long)solver.step_count(), (long long)sum.steps, sum.wall_seconds,
                 sum.particle_steps_per_second, (unsigned long long)sum.particles, pair_evals,
-                (unsigned long long)solver.list_rebuilds());
+                (unsigned long long)solver.list_rebuilds(), sum.step_seconds,
+                sum.step_seconds > 0 ? psteps / sum.step_seconds : 0.0);
     std::printf("sphsolve: mass %.9g kg, momentum (%.6g, %.6g, %.6g) kg m/s, energy kin %.6g J "
                 "int %.6g J total %.9g J; removed %llu particles\n",
                 d.mass, d.px, d.py, d.pz, d.e_kin, d.e_int, d.e_total(),

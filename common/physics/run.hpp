@@ -28,6 +28,7 @@ struct RunSummary {
   double time = 0, wall_seconds = 0;
   std::uint64_t particles = 0;
   double particle_steps_per_second = 0;
+  double step_seconds = 0; ///< wall time inside Solver::step (no output, probes, checkpoints)
   bool interrupted = false;
   bool settled = false; ///< ended early by run.stop
 };

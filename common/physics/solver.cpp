@@ -349,22 +349,29 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
         }
       }
     }
-    double sum[kNACC];
-    for (int c = 0; c < kNACC; ++c) {
-      double t = acc[c][0];
-      for (std::uint32_t l = 1; l < kLanes; ++l)
-        t = c == kMU ? std::max(t, acc[c][l]) : t + acc[c][l];
-      sum[c] = t;
-    }
-    const double ax = sum[kAX], ay = sum[kAY], az = sum[kAZ], B = sum[kBB], mumax = sum[kMU];
-    const double xsx = sum[kXX], xsy = sum[kXY], xsz = sum[kXZ];
-    double divv = sum[kDV];
-    const double L00 = sum[kL00], L01 = sum[kL01], L02 = sum[kL02], L10 = sum[kL10],
-                 L11 = sum[kL11], L12 = sum[kL12], L20 = sum[kL20], L21 = sum[kL21],
-                 L22 = sum[kL22];
-    const double M00 = sum[kM00], M01 = sum[kM01], M02 = sum[kM02], M10 = sum[kM10],
-                 M11 = sum[kM11], M12 = sum[kM12], M20 = sum[kM20], M21 = sum[kM21],
-                 M22 = sum[kM22];
+    // Lanes summed as a balanced tree (a fixed order, short dependency chains); only the sums
+    // this instantiation uses.
+    static_assert(kLanes == 8);
+    auto red = [&](int c) {
+      const double* a = acc[c];
+      return ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
+    };
+    double mumax = acc[kMU][0];
+    for (std::uint32_t l = 1; l < kLanes; ++l)
+      mumax = std::max(mumax, acc[kMU][l]);
+    const double ax = red(kAX), ay = red(kAY), az = red(kAZ), B = red(kBB);
+    const double xsx = XS ? red(kXX) : 0.0, xsy = XS ? red(kXY) : 0.0, xsz = XS ? red(kXZ) : 0.0;
+    double divv = STR ? 0.0 : red(kDV);
+    const double L00 = STR ? red(kL00) : 0.0, L01 = STR ? red(kL01) : 0.0,
+                 L02 = STR ? red(kL02) : 0.0, L10 = STR ? red(kL10) : 0.0,
+                 L11 = STR ? red(kL11) : 0.0, L12 = STR ? red(kL12) : 0.0,
+                 L20 = STR ? red(kL20) : 0.0, L21 = STR ? red(kL21) : 0.0,
+                 L22 = STR ? red(kL22) : 0.0;
+    const double M00 = CORR ? red(kM00) : 0.0, M01 = CORR ? red(kM01) : 0.0,
+                 M02 = CORR ? red(kM02) : 0.0, M10 = CORR ? red(kM10) : 0.0,
+                 M11 = CORR ? red(kM11) : 0.0, M12 = CORR ? red(kM12) : 0.0,
+                 M20 = CORR ? red(kM20) : 0.0, M21 = CORR ? red(kM21) : 0.0,
+                 M22 = CORR ? red(kM22) : 0.0;
     (void)M00, (void)M01, (void)M02, (void)M10, (void)M11, (void)M12, (void)M20, (void)M21,
         (void)M22;
     (void)xsx, (void)xsy, (void)xsz, (void)L01, (void)L02, (void)L10, (void)L12, (void)L20,
@@ -460,9 +467,10 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
         Dl[l] += aj.m * (aj.aox * tx + aj.aoy * ty + aj.aoz * tz);
       }
     }
-    double C = Cl[0], D = Dl[0];
-    for (std::uint32_t l = 1; l < kLanes; ++l)
-      C += Cl[l], D += Dl[l];
+    auto red = [](const double* a) {
+      return ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
+    };
+    const double C = red(Cl), D = red(Dl);
     P.Cc[i] = C;
     P.Dd[i] = D;
   }
