@@ -149,16 +149,28 @@ const std::uint8_t* ParticleStore::u8(const std::string& n) const {
 
 void ParticleStore::permute(const std::vector<std::uint64_t>& perm) {
   if (perm.size() != n_) throw RuntimeFailure("permutation size does not match particle count");
-  for (auto& c : cols_) {
+  // Only the rows between the first and the last that move are touched (the solver re-sorts a
+  // mostly sorted store at each list rebuild), column by column in parallel, through one
+  // scratch buffer per thread and column type.
+  std::uint64_t lo = 0, hi = n_;
+  while (lo < n_ && perm[lo] == lo)
+    ++lo;
+  while (hi > lo && perm[hi - 1] == hi - 1)
+    --hi;
+  if (lo >= hi) return;
+  const std::int64_t nc = std::int64_t(cols_.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t c = 0; c < nc; ++c) {
     std::visit(
         [&](auto& v) {
-          using V = std::decay_t<decltype(v)>;
-          V out(v.size());
-          for (std::uint64_t i = 0; i < n_; ++i)
-            out[i] = v[perm[i]];
-          v.swap(out);
+          using T = typename std::decay_t<decltype(v)>::value_type;
+          static thread_local std::vector<T> tmp;
+          tmp.resize(hi - lo);
+          for (std::uint64_t i = lo; i < hi; ++i)
+            tmp[i - lo] = v[perm[i]];
+          std::copy(tmp.begin(), tmp.end(), v.begin() + std::ptrdiff_t(lo));
         },
-        c.data);
+        cols_[std::size_t(c)].data);
   }
 }
 

@@ -89,8 +89,14 @@ std::vector<std::uint64_t> NeighbourGrid::cell_order(const double* x, const doub
     keyed[i] = {key_of(f, x[i], y[i], z[i]), ids[i]};
   std::vector<std::uint64_t> perm(n);
   std::iota(perm.begin(), perm.end(), 0);
-  std::sort(perm.begin(), perm.end(),
-            [&](std::uint64_t a, std::uint64_t b) { return keyed[a] < keyed[b]; });
+  // Usually called on rows sorted at the previous rebuild: sort from the first row out of order
+  // on, then merge (the same order as sorting all: keys and ids are unique).
+  auto less = [&](std::uint64_t a, std::uint64_t b) { return keyed[a] < keyed[b]; };
+  auto mid = std::is_sorted_until(perm.begin(), perm.end(), less);
+  if (mid != perm.end()) {
+    std::sort(mid, perm.end(), less);
+    std::inplace_merge(perm.begin(), mid, perm.end(), less);
+  }
   return perm;
 }
 
