@@ -191,8 +191,36 @@ inline void correct_gradient(double (&L)[3][3], const double (&M)[3][3]) {
       L[a][b] = C[a][b];
 }
 
+// What both pair loops compute first for a pair: separation, h_ij, kernel value, gradient
+// grad_i W_ij = x_ij F and relative velocity (inline, so that the loops still vectorise).
+struct PairGeom {
+  double dx, dy, dz, r2, hij, w, gx, gy, gz, vijx, vijy, vijz;
+};
+template <bool PER, bool VH>
+inline PairGeom pair_geometry(const PairConsts& K, const PairIn& qi, const PairIn& qj) {
+  PairGeom g;
+  g.dx = qi.x - qj.x, g.dy = qi.y - qj.y, g.dz = qi.z - qj.z;
+  min_image<PER>(K, g.dx, g.dy, g.dz);
+  g.r2 = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
+  g.hij = VH ? 0.5 * (qi.h + qj.h) : qi.h;
+  double F;
+  kernel_pair_F(std::sqrt(g.r2), g.hij, g.w, F);
+  g.gx = g.dx * F, g.gy = g.dy * F, g.gz = g.dz * F;
+  g.vijx = qi.vx - qj.vx, g.vijy = qi.vy - qj.vy, g.vijz = qi.vz - qj.vz;
+  return g;
+}
+
 // SIMD width of the pair loops (doubles): neighbour lists are compacted and padded to it.
 constexpr std::uint32_t kLanes = 8;
+
+// acc[c0 + 3 a + b][l] -= V u_a g_b: a 3x3 outer product into one lane of nine partial sums.
+inline void sub_outer(double (*acc)[kLanes], int c0, std::uint32_t l, double V, double u0,
+                      double u1, double u2, double g0, double g1, double g2) {
+  const double u[3] = {u0, u1, u2}, g[3] = {g0, g1, g2};
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      acc[c0 + 3 * a + b][l] -= V * u[a] * g[b];
+}
 
 // i's list compacted to the neighbours within the kernel support (the list also holds those in
 // the skin), into `jl`; returns their count. With PAD the list is padded to a multiple of kLanes
@@ -251,8 +279,6 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
       continue;
     }
     const PairIn& qi = Q[i];
-    const double xi = qi.x, yi = qi.y, zi = qi.z;
-    const double vxi = qi.vx, vyi = qi.vy, vzi = qi.vz;
     const double hi = qi.h, rhoi = qi.rho;
     const std::uint32_t np =
         compact_list<PER, VH, pad>(Q, K, idx, off[i], off[i + 1], qi, dummy, jl);
@@ -298,38 +324,15 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
         const std::uint32_t k = b + l;
         const std::uint32_t j = J[k];
         const PairIn& qj = Q[j];
-        double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
-        min_image<PER>(K, dx, dy, dz);
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        const double hij = VH ? 0.5 * (hi + qj.h) : hi;
-        const double r = std::sqrt(r2);
-        double w, F;
-        kernel_pair_F(r, hij, w, F);
-        const double gx = dx * F, gy = dy * F, gz = dz * F;
-        const double vijx = vxi - qj.vx, vijy = vyi - qj.vy, vijz = vzi - qj.vz;
+        const PairGeom pg = pair_geometry<PER, VH>(K, qi, qj);
+        const double dx = pg.dx, dy = pg.dy, dz = pg.dz, r2 = pg.r2, hij = pg.hij, w = pg.w;
+        const double gx = pg.gx, gy = pg.gy, gz = pg.gz;
+        const double vijx = pg.vijx, vijy = pg.vijy, vijz = pg.vijz;
         const double mj = qj.m;
         const double Vj = mj / qj.rho;
         if constexpr (STR) {
-          acc[kL00][l] -= Vj * vijx * gx;
-          acc[kL01][l] -= Vj * vijx * gy;
-          acc[kL02][l] -= Vj * vijx * gz;
-          acc[kL10][l] -= Vj * vijy * gx;
-          acc[kL11][l] -= Vj * vijy * gy;
-          acc[kL12][l] -= Vj * vijy * gz;
-          acc[kL20][l] -= Vj * vijz * gx;
-          acc[kL21][l] -= Vj * vijz * gy;
-          acc[kL22][l] -= Vj * vijz * gz;
-          if constexpr (CORR) {
-            acc[kM00][l] -= Vj * dx * gx;
-            acc[kM01][l] -= Vj * dx * gy;
-            acc[kM02][l] -= Vj * dx * gz;
-            acc[kM10][l] -= Vj * dy * gx;
-            acc[kM11][l] -= Vj * dy * gy;
-            acc[kM12][l] -= Vj * dy * gz;
-            acc[kM20][l] -= Vj * dz * gx;
-            acc[kM21][l] -= Vj * dz * gy;
-            acc[kM22][l] -= Vj * dz * gz;
-          }
+          sub_outer(acc, kL00, l, Vj, vijx, vijy, vijz, gx, gy, gz); // L -= V v_ij (x) grad W
+          if constexpr (CORR) sub_outer(acc, kM00, l, Vj, dx, dy, dz, gx, gy, gz); // M, likewise
         } else {
           acc[kDV][l] -= Vj * (vijx * gx + vijy * gy + vijz * gz);
         }
@@ -436,9 +439,6 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
       continue;
     }
     const PairIn& qi = Q[i];
-    const double xi = qi.x, yi = qi.y, zi = qi.z;
-    const double vxi = qi.vx, vyi = qi.vy, vzi = qi.vz;
-    const double hi = qi.h;
     const std::uint32_t np =
         compact_list<PER, VH, pad>(Q, K, idx, off[i], off[i + 1], qi, dummy, jl);
     const std::uint32_t* J = jl.data();
@@ -450,18 +450,10 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
       for (std::uint32_t l = 0; l < W; ++l) {
         const std::uint32_t j = J[b + l];
         const PairIn& qj = Q[j];
-        double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
-        min_image<PER>(K, dx, dy, dz);
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        const double hij = VH ? 0.5 * (hi + qj.h) : hi;
-        const double r = std::sqrt(r2);
-        double w, F;
-        kernel_pair_F(r, hij, w, F);
-        const double gx = dx * F, gy = dy * F, gz = dz * F;
-        const double vijx = vxi - qj.vx, vijy = vyi - qj.vy, vijz = vzi - qj.vz;
+        const PairGeom g = pair_geometry<PER, VH>(K, qi, qj);
         double tx, ty, tz, mu;
-        PairTerm<STR, AS, PER, IFC>::eval(P, K, i, j, qi, qj, dx, dy, dz, r2, hij, w, gx, gy, gz,
-                                          vijx, vijy, vijz, tx, ty, tz, mu);
+        PairTerm<STR, AS, PER, IFC>::eval(P, K, i, j, qi, qj, g.dx, g.dy, g.dz, g.r2, g.hij, g.w,
+                                          g.gx, g.gy, g.gz, g.vijx, g.vijy, g.vijz, tx, ty, tz, mu);
         const AccIn& aj = A[j];
         Cl[l] += aj.m * (aj.ax * tx + aj.ay * ty + aj.az * tz);
         Dl[l] += aj.m * (aj.aox * tx + aj.aoy * ty + aj.aoz * tz);
