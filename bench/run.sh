@@ -23,7 +23,7 @@ run_case() { # label scene sets...
     for (i = 1; i <= NF; ++i) {
       if ($i == "steps") steps = $(i-1);
       if ($i == "s:") wall = $(i-1);
-      if ($i ~ /particle-steps\/s/) ps = $(i-1);
+      if ($i ~ /particle-steps\/s/ && ps == "") ps = $(i-1); # the whole-run rate, not stepping
       if ($i == "pair") pairs = $(i-1);
       if ($i == "stepping") { st = $(i+1); sps = $(i+3); }
     }
