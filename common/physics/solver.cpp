@@ -139,7 +139,6 @@ template <bool STR, bool AS, bool PER, bool IFC> struct PairTerm {
         tz = Txx * gz;
       }
     }
-    (void)dx;
   }
 };
 
@@ -455,8 +454,8 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
         PairTerm<STR, AS, PER, IFC>::eval(P, K, i, j, qi, qj, g.dx, g.dy, g.dz, g.r2, g.hij, g.w,
                                           g.gx, g.gy, g.gz, g.vijx, g.vijy, g.vijz, tx, ty, tz, mu);
         const AccIn& aj = A[j];
-        Cl[l] += aj.m * (aj.ax * tx + aj.ay * ty + aj.az * tz);
-        Dl[l] += aj.m * (aj.aox * tx + aj.aoy * ty + aj.aoz * tz);
+        Cl[l] += qj.m * (aj.ax * tx + aj.ay * ty + aj.az * tz);
+        Dl[l] += qj.m * (aj.aox * tx + aj.aoy * ty + aj.aoz * tz);
       }
     }
     auto red = [](const double* a) {
@@ -1105,12 +1104,12 @@ void Solver::pack_accelerations() {
   const std::uint64_t n = P.nt;
   if (pka_.size() < n + 1) pka_.resize(n + 1);
   AccIn* a = pka_.data();
-  a[n] = AccIn{}; // the dummy row: massless
+  a[n] = AccIn{}; // the dummy row (massless in PairIn)
 #pragma omp parallel for schedule(static)
   for (std::uint64_t i = 0; i < n; ++i) {
     AccIn& r = a[i];
     r.ax = P.ax[i], r.ay = P.ay[i], r.az = P.az[i];
-    r.aox = P.aox[i], r.aoy = P.aoy[i], r.aoz = P.aoz[i], r.m = P.m[i], r.pad = 0.0;
+    r.aox = P.aox[i], r.aoy = P.aoy[i], r.aoz = P.aoz[i], r.pad[0] = r.pad[1] = 0.0;
   }
   P.qa = a;
 }

@@ -15,9 +15,9 @@ struct alignas(64) PairIn {
   double rho, cs, s[6];
 };
 /// Packed accelerations for the second pass of the compatible energy update: the new (a) and
-/// the previous force pass's (ao), and the mass.
+/// the previous force pass's (ao); padded to one cache line.
 struct alignas(64) AccIn {
-  double ax, ay, az, aox, aoy, aoz, m, pad;
+  double ax, ay, az, aox, aoy, aoz, pad[2];
 };
 
 struct Solver::Ptrs {

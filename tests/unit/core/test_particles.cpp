@@ -28,6 +28,32 @@ TEST(ParticleStore, IdsAreStableUnderPermuteAndKeep) {
   EXPECT_EQ(ps.u64(col::id)[3], 5u);
 }
 
+// The solver re-sorts a mostly sorted store: only the rows between the first and the last that
+// move are rewritten, and every column (of each type) must move with them.
+TEST(ParticleStore, PermuteOfAMiddleRangeMovesEveryColumnAndKeepsTheRest) {
+  ParticleStore ps;
+  ps.add(col::x, ColumnType::f64, kPersist, "m");
+  ps.add(col::body, ColumnType::i32, kPersist);
+  ps.add(col::failed, ColumnType::u8, kPersist);
+  ps.resize(6);
+  for (int i = 0; i < 6; ++i) {
+    ps.f64(col::x)[i] = 1.5 * i;
+    ps.i32(col::body)[i] = 10 + i;
+    ps.u8(col::failed)[i] = std::uint8_t(20 + i);
+  }
+  const std::vector<std::uint64_t> perm = {0, 3, 1, 2, 4, 5};
+  ps.permute(perm);
+  for (int i = 0; i < 6; ++i) {
+    const auto o = perm[std::size_t(i)];
+    EXPECT_EQ(ps.u64(col::id)[i], o);
+    EXPECT_EQ(ps.f64(col::x)[i], 1.5 * double(o));
+    EXPECT_EQ(ps.i32(col::body)[i], int(10 + o));
+    EXPECT_EQ(ps.u8(col::failed)[i], std::uint8_t(20 + o));
+  }
+  ps.permute({0, 1, 2, 3, 4, 5}); // the identity changes nothing
+  EXPECT_EQ(ps.f64(col::x)[1], 4.5);
+}
+
 TEST(ParticleStore, TypeMismatchAndMissingColumnThrow) {
   ParticleStore ps;
   ps.add("a", ColumnType::f64, kWrite);
