@@ -84,15 +84,24 @@ void write_output(Solver& s, const std::string& path) {
   std::vector<double> keep[3];
   for (int k = 0; k < 3; ++k)
     keep[k].assign(ps.f64(cols[k]), ps.f64(cols[k]) + n);
-  struct Restore { // the solver's own p, c, T come back whether the write succeeds or throws
+  // Snapshots and final states carry no restart bookkeeping (solver.*, run.*): it belongs to
+  // the checkpoint, and here it would be whatever the last checkpoint left, which differs
+  // between a run and the same run restarted.
+  auto attrs = ps.meta.attrs;
+  std::erase_if(ps.meta.attrs, [](const auto& kv) {
+    return kv.first.rfind("solver.", 0) == 0 || kv.first.rfind("run.", 0) == 0;
+  });
+  struct Restore { // the solver's own p, c, T and attributes come back, even if the write throws
     ParticleStore& ps;
     const char* const* cols;
     std::vector<double>* keep;
+    std::map<std::string, double>& saved;
     ~Restore() {
       for (int k = 0; k < 3; ++k)
         std::copy(keep[k].begin(), keep[k].end(), ps.f64(cols[k]));
+      ps.meta.attrs = std::move(saved);
     }
-  } restore{ps, cols, keep};
+  } restore{ps, cols, keep, attrs};
   s.refresh_output_fields();
   ps.meta.time = s.time();
   ps.meta.step = s.step_count();
