@@ -1,5 +1,5 @@
 #include "common/analysis/pieces.hpp"
-#include "common/core/union_find.hpp"
+#include "common/core/proximity.hpp"
 
 #include "common/core/columns.hpp"
 #include "common/core/error.hpp"
@@ -8,20 +8,9 @@
 #include <map>
 #include <numeric>
 #include <unordered_map>
+#include <vector>
 
 namespace sph {
-
-namespace {
-
-inline std::uint64_t cell_key(std::int64_t i, std::int64_t j, std::int64_t k) {
-  // 21 bits per axis, wrapping: distinct nearby cells never collide; far cells that collide
-  // only cost a distance test.
-  const std::uint64_t m = (1ull << 21) - 1;
-  return (static_cast<std::uint64_t>(i) & m) | ((static_cast<std::uint64_t>(j) & m) << 21) |
-         ((static_cast<std::uint64_t>(k) & m) << 42);
-}
-
-} // namespace
 
 Pieces find_pieces(const ParticleStore& ps, const std::vector<std::uint64_t>& subset,
                    const std::vector<double>& spacing, const PieceOptions& opt) {
@@ -42,56 +31,19 @@ Pieces find_pieces(const ParticleStore& ps, const std::vector<std::uint64_t>& su
   const std::uint8_t* failed =
       (opt.break_failed && ps.has(col::failed)) ? ps.u8(col::failed) : nullptr;
 
-  double smax = 0;
-  for (auto i : subset)
-    smax = std::max(smax, spacing[i]);
-  const double cell = opt.link_factor * smax;
-  const double inv = 1.0 / cell;
-
-  // Sort the subset by cell key; a hash map from key to the range of its particles.
-  std::vector<std::uint64_t> key(n);
-  std::vector<std::array<std::int64_t, 3>> cidx(n);
-  for (std::size_t a = 0; a < n; ++a) {
-    auto i = subset[a];
-    cidx[a] = {static_cast<std::int64_t>(std::floor(x[i] * inv)),
-               static_cast<std::int64_t>(std::floor(y[i] * inv)),
-               static_cast<std::int64_t>(std::floor(z[i] * inv))};
-    key[a] = cell_key(cidx[a][0], cidx[a][1], cidx[a][2]);
-  }
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return key[a] < key[b]; });
-  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells;
-  cells.reserve(n);
-  for (std::uint32_t s = 0; s < n;) {
-    std::uint32_t e = s;
-    while (e < n && key[order[e]] == key[order[s]])
-      ++e;
-    cells.emplace(key[order[s]], std::make_pair(s, e));
-    s = e;
-  }
-
-  UnionFind uf(n);
-  const double f2 = opt.link_factor * opt.link_factor;
+  // The subset's coordinates in one block, linked by proximity.
+  std::vector<double> px(n), py(n), pz(n), sp(n);
+  std::vector<std::uint8_t> fl(failed ? n : 0);
   for (std::size_t a = 0; a < n; ++a) {
     const auto i = subset[a];
-    for (int di = -1; di <= 1; ++di)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int dk = -1; dk <= 1; ++dk) {
-          auto it = cells.find(cell_key(cidx[a][0] + di, cidx[a][1] + dj, cidx[a][2] + dk));
-          if (it == cells.end()) continue;
-          for (std::uint32_t s = it->second.first; s < it->second.second; ++s) {
-            const std::uint32_t b = order[s];
-            if (b <= a) continue;
-            const auto j = subset[b];
-            if (failed && failed[i] && failed[j]) continue;
-            const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-            const double sm = std::max(spacing[i], spacing[j]);
-            if (dx * dx + dy * dy + dz * dz <= f2 * sm * sm)
-              uf.unite(static_cast<std::uint32_t>(a), b);
-          }
-        }
+    px[a] = x[i];
+    py[a] = y[i];
+    pz[a] = z[i];
+    sp[a] = spacing[i];
+    if (failed) fl[a] = failed[i];
   }
+  UnionFind uf = link_points(n, px.data(), py.data(), pz.data(), sp.data(), opt.link_factor,
+                             failed ? fl.data() : nullptr);
 
   // Gather pieces per root.
   std::unordered_map<std::uint32_t, std::uint32_t> root_piece;

@@ -288,7 +288,7 @@ void Solver::make_ghosts(double cutoff) {
   // mass, body, material, spacing (contact) and the positions the lists are built from.
   std::vector<std::size_t> cols;
   for (const char* name : {col::id, col::body, col::material, col::mass, col::spacing, col::x,
-                           col::y, col::z, "xr", "yr", "zr"})
+                           col::y, col::z, "xr", "yr", "zr", "rl"})
     cols.push_back(std::size_t(&ps_.column(name) - ps_.columns().data()));
   std::vector<std::vector<char>> send(np);
   for (int r = 0; r < np; ++r)

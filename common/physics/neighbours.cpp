@@ -102,8 +102,8 @@ std::vector<std::uint64_t> NeighbourGrid::cell_order(const double* x, const doub
 
 void NeighbourGrid::build(const double* x, const double* y, const double* z, std::uint64_t n,
                           double cutoff, const PeriodicBox& box, const double* origin,
-                          const std::uint8_t* skip, const std::uint64_t* ids,
-                          std::uint64_t n_lists) {
+                          const std::uint8_t* skip, const std::uint64_t* ids, std::uint64_t n_lists,
+                          const double* radius) {
   if (n > std::numeric_limits<std::uint32_t>::max())
     throw RuntimeFailure("more than 2^32 particles in one process");
   cutoff_ = cutoff;
@@ -177,7 +177,7 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
     auto& Pc = pieces[t];
     // The candidates of a cell (the particles of its 27 neighbour cells, in list order),
     // gathered once per cell into contiguous arrays that every particle of the cell scans.
-    std::vector<double> cx, cy, cz;
+    std::vector<double> cx, cy, cz, cr;
     std::vector<std::uint32_t> cj;
 #pragma omp for schedule(dynamic, 16)
     for (std::int64_t cell = 0; cell < ncells; ++cell) {
@@ -187,7 +187,7 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
                                   std::int64_t(key >> 42) - kBias};
       std::uint64_t seen[27];
       int nseen = 0;
-      cx.clear(), cy.clear(), cz.clear(), cj.clear();
+      cx.clear(), cy.clear(), cz.clear(), cr.clear(), cj.clear();
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
@@ -205,6 +205,7 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
             for (std::uint64_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
               const std::uint32_t j = order_[s];
               cx.push_back(x[j]), cy.push_back(y[j]), cz.push_back(z[j]), cj.push_back(j);
+              if (radius) cr.push_back(radius[j]);
             }
           }
       const std::uint64_t nc = cj.size();
@@ -212,6 +213,7 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
         const std::uint32_t i = order_[s0];
         if (i >= n_lists) continue;
         const double xi = x[i], yi = y[i], zi = z[i];
+        const double ri = radius ? radius[i] : 0.0;
         const std::uint64_t at = B.size();
         B.resize(at + nc);
         std::uint32_t* out = B.data() + at;
@@ -222,8 +224,36 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
             if (L[0] > 0) rx -= L[0] * std::nearbyint(rx / L[0]);
             if (L[1] > 0) ry -= L[1] * std::nearbyint(ry / L[1]);
             if (L[2] > 0) rz -= L[2] * std::nearbyint(rz / L[2]);
+            const double c = radius ? ri + cr[s] : cutoff;
             out[m] = cj[s];
-            m += (rx * rx + ry * ry + rz * rz < c2) & (cj[s] != i);
+            m += (rx * rx + ry * ry + rz * rz < c * c) & (cj[s] != i);
+          }
+        } else if (radius) {
+          std::uint64_t s = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+          // As below, with the pair's own cutoff (radius_i + radius_j)^2.
+          const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi);
+          const __m512d vr = _mm512_set1_pd(ri);
+          const __m256i vi = _mm256_set1_epi32(int(i));
+          for (; s + 8 <= nc; s += 8) {
+            const __m512d rx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx.data() + s));
+            const __m512d ry = _mm512_sub_pd(vy, _mm512_loadu_pd(cy.data() + s));
+            const __m512d rz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz.data() + s));
+            const __m512d r2 = _mm512_add_pd(
+                _mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)), _mm512_mul_pd(rz, rz));
+            const __m512d c = _mm512_add_pd(vr, _mm512_loadu_pd(cr.data() + s));
+            const __m256i j8 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cj.data() + s));
+            const __mmask8 k = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(c, c), _CMP_LT_OQ) &
+                               _mm256_cmpneq_epi32_mask(j8, vi);
+            _mm256_mask_compressstoreu_epi32(out + m, k, j8);
+            m += std::uint64_t(std::popcount(unsigned(k)));
+          }
+#endif
+          for (; s < nc; ++s) {
+            const double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
+            const double c = ri + cr[s];
+            out[m] = cj[s];
+            m += (rx * rx + ry * ry + rz * rz < c * c) & (cj[s] != i);
           }
         } else {
           std::uint64_t s = 0;

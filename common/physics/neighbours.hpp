@@ -32,11 +32,13 @@ public:
   /// order), so a list's order does not depend on how the particles are laid out in memory: a
   /// rank of a domain decomposition, holding its own particles and ghost copies in any order,
   /// lists them as one process would. Only the first `n_lists` particles get lists (the rest,
-  /// ghosts, appear in lists only).
+  /// ghosts, appear in lists only). With `radius` (n values, radius_i + radius_j <= cutoff for
+  /// every pair) j is listed for i only when |x_i - x_j| < radius_i + radius_j: bodies of
+  /// different spacing get lists sized to their own kernel supports, not to the largest.
   void build(const double* x, const double* y, const double* z, std::uint64_t n, double cutoff,
              const PeriodicBox& box, const double* origin = nullptr,
              const std::uint8_t* skip = nullptr, const std::uint64_t* ids = nullptr,
-             std::uint64_t n_lists = ~std::uint64_t(0));
+             std::uint64_t n_lists = ~std::uint64_t(0), const double* radius = nullptr);
 
   std::uint64_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   const std::uint64_t* offsets() const { return offsets_.data(); }

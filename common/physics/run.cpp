@@ -271,7 +271,13 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
       const int bi = scene.body_index(solver.particles().meta.body_names[b]);
       if (retired[b] || bi < 0 || !scene.bodies[bi].retire_time) continue;
       if (solver.time() >= *scene.bodies[bi].retire_time) {
-        ParticleStore gone = solver.retire_body(int(b));
+        std::uint64_t debris = 0;
+        ParticleStore gone = solver.retire_body(int(b), &debris);
+        if (opt.verbose && root)
+          std::printf("sphsolve: t = %.4g us: %s retired (%llu particles, its main piece); %llu "
+                      "detached particles stay in the run as debris\n",
+                      solver.time() * 1e6, scene.bodies[bi].name.c_str(),
+                      (unsigned long long)gone.size(), (unsigned long long)debris);
         if (root)
           write_particles(opt.out_dir + "/retired_" + scene.bodies[bi].name + ".h5", gone, kWrite);
         retired[b] = 1;

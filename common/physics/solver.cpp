@@ -14,6 +14,7 @@
 
 #include "common/core/columns.hpp"
 #include "common/core/error.hpp"
+#include "common/core/proximity.hpp"
 #include "common/physics/artificial_stress.hpp"
 #include "common/physics/kernel.hpp"
 
@@ -23,6 +24,7 @@
 #include <limits>
 #include <omp.h>
 #include <sstream>
+#include <tuple>
 
 namespace sph {
 
@@ -59,13 +61,30 @@ template <class F> double det_sum(std::uint64_t n, F f) {
 // Effects compiled per scene: the pair loops are instantiated for each combination.
 struct PairConsts {
   double alpha, beta, eta2, as_n, xsph;
+  int as_ni; ///< the artificial stress exponent when an integer in [0, 16], else -1
   double L[3];
   const std::uint8_t* pressure_only; // [nb*nb]
   int nb;
   const double* bulk; ///< per material: rho0 c0^2 (Pa), the contact stiffness of pressure pairs
 };
 
-template <bool STR, bool AS, bool PER, bool IFC> struct PairTerm {
+// The artificial stress factor f^n (artificial_stress_factor): ASM 1 for an integer n in [0, 16]
+// by squaring (n = 4: (f^2)^2 as there, so the same bits), vectorisable; ASM 2 for any other n.
+template <int ASM> inline double as_factor(const PairConsts& K, double w, double wdp) {
+  if constexpr (ASM == 1) {
+    const double f = w / wdp;
+    double r = 1.0, b = f;
+    for (int q = 0; q < 5; ++q) {
+      r = (K.as_ni >> q & 1) ? r * b : r;
+      b *= b;
+    }
+    return r;
+  } else {
+    return artificial_stress_factor(w, wdp, K.as_n);
+  }
+}
+
+template <bool STR, int ASM, bool PER, bool IFC> struct PairTerm {
   // Traction t = T_ij grad_i W_ij of the momentum bracket, plus mu for the time step. The
   // bracket is T_ij = s_i + s_j - Pi_ij I with s = (S - p I)/rho^2 from the packed rows.
   static inline void eval(const Solver::Ptrs& P, const PairConsts& K, std::uint64_t i,
@@ -108,14 +127,15 @@ template <bool STR, bool AS, bool PER, bool IFC> struct PairTerm {
     if constexpr (STR) {
       double Tyy = qi.s[1] + qj.s[1] - Pi, Tzz = qi.s[2] + qj.s[2] - Pi;
       double Txy = qi.s[3] + qj.s[3], Txz = qi.s[4] + qj.s[4], Tyz = qi.s[5] + qj.s[5];
-      if constexpr (AS) {
-        const double f = artificial_stress_factor(w, 0.5 * (P.wdp[i] + P.wdp[j]), K.as_n);
-        Txx += (P.R[0][i] + P.R[0][j]) * f;
-        Tyy += (P.R[1][i] + P.R[1][j]) * f;
-        Tzz += (P.R[2][i] + P.R[2][j]) * f;
-        Txy += (P.R[3][i] + P.R[3][j]) * f;
-        Txz += (P.R[4][i] + P.R[4][j]) * f;
-        Tyz += (P.R[5][i] + P.R[5][j]) * f;
+      if constexpr (ASM != 0) {
+        const AsIn &ai = P.qs[i], &aj = P.qs[j];
+        const double f = as_factor<ASM>(K, w, 0.5 * (ai.wdp + aj.wdp));
+        Txx += (ai.R[0] + aj.R[0]) * f;
+        Tyy += (ai.R[1] + aj.R[1]) * f;
+        Tzz += (ai.R[2] + aj.R[2]) * f;
+        Txy += (ai.R[3] + aj.R[3]) * f;
+        Txz += (ai.R[4] + aj.R[4]) * f;
+        Tyz += (ai.R[5] + aj.R[5]) * f;
       }
       tx = Txx * gx + Txy * gy + Txz * gz;
       ty = Txy * gx + Tyy * gy + Tyz * gz;
@@ -123,13 +143,14 @@ template <bool STR, bool AS, bool PER, bool IFC> struct PairTerm {
     } else {
       // Without strength s is isotropic (s[0] = -p/rho^2); artificial stress still brings a
       // tensor of its own.
-      if constexpr (AS) {
-        const double f = artificial_stress_factor(w, 0.5 * (P.wdp[i] + P.wdp[j]), K.as_n);
-        const double Tyy = Txx + (P.R[1][i] + P.R[1][j]) * f;
-        const double Tzz = Txx + (P.R[2][i] + P.R[2][j]) * f;
-        const double Txy = (P.R[3][i] + P.R[3][j]) * f, Txz = (P.R[4][i] + P.R[4][j]) * f,
-                     Tyz = (P.R[5][i] + P.R[5][j]) * f;
-        Txx += (P.R[0][i] + P.R[0][j]) * f;
+      if constexpr (ASM != 0) {
+        const AsIn &ai = P.qs[i], &aj = P.qs[j];
+        const double f = as_factor<ASM>(K, w, 0.5 * (ai.wdp + aj.wdp));
+        const double Tyy = Txx + (ai.R[1] + aj.R[1]) * f;
+        const double Tzz = Txx + (ai.R[2] + aj.R[2]) * f;
+        const double Txy = (ai.R[3] + aj.R[3]) * f, Txz = (ai.R[4] + aj.R[4]) * f,
+                     Tyz = (ai.R[5] + aj.R[5]) * f;
+        Txx += (ai.R[0] + aj.R[0]) * f;
         tx = Txx * gx + Txy * gy + Txz * gz;
         ty = Txy * gx + Tyy * gy + Tyz * gz;
         tz = Txz * gx + Tyz * gy + Tzz * gz;
@@ -201,7 +222,7 @@ inline PairGeom pair_geometry(const PairConsts& K, const PairIn& qi, const PairI
   g.dx = qi.x - qj.x, g.dy = qi.y - qj.y, g.dz = qi.z - qj.z;
   min_image<PER>(K, g.dx, g.dy, g.dz);
   g.r2 = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
-  g.hij = VH ? 0.5 * (qi.h + qj.h) : qi.h;
+  g.hij = 0.5 * (qi.h + qj.h); // = h_i for equal h (exactly): symmetric for mixed spacings
   double F;
   kernel_pair_F(std::sqrt(g.r2), g.hij, g.w, F);
   g.gx = g.dx * F, g.gy = g.dy * F, g.gz = g.dz * F;
@@ -237,7 +258,7 @@ inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const st
     const std::uint32_t j = idx[k];
     double dx = qi.x - Q[j].x, dy = qi.y - Q[j].y, dz = qi.z - Q[j].z;
     min_image<PER>(K, dx, dy, dz);
-    const double hij = VH ? 0.5 * (qi.h + Q[j].h) : qi.h;
+    const double hij = 0.5 * (qi.h + Q[j].h);
     out[n] = j;
     n += dx * dx + dy * dy + dz * dz < 4.0 * hij * hij;
   }
@@ -252,13 +273,13 @@ inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const st
 
 // The fused pass: velocity gradient, continuity, momentum, energy sum B, XSPH; with CORR (only
 // instantiated with STR) the velocity gradient driving the stress rate is normalised.
-template <bool STR, bool AS, bool PER, bool IFC, bool XS, bool VH, bool CORR = false>
+template <bool STR, int ASM, bool PER, bool IFC, bool XS, bool VH, bool CORR = false>
 std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid& g,
                          const std::vector<MaterialParams>& mats) {
   const std::uint64_t* off = g.offsets();
   const std::uint32_t* idx = g.indices();
   const PairIn* Q = P.q;
-  constexpr bool pad = !AS && !IFC; // those read unpacked columns, which have no dummy row
+  constexpr bool pad = ASM != 2 && !IFC; // the others run scalar (pow, unpacked columns)
   const std::uint32_t dummy = std::uint32_t(P.nt);
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(dynamic, 128) reduction(+ : pairs)
@@ -336,8 +357,8 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
           acc[kDV][l] -= Vj * (vijx * gx + vijy * gy + vijz * gz);
         }
         double tx, ty, tz, mu;
-        PairTerm<STR, AS, PER, IFC>::eval(P, K, i, j, qi, qj, dx, dy, dz, r2, hij, w, gx, gy, gz,
-                                          vijx, vijy, vijz, tx, ty, tz, mu);
+        PairTerm<STR, ASM, PER, IFC>::eval(P, K, i, j, qi, qj, dx, dy, dz, r2, hij, w, gx, gy, gz,
+                                           vijx, vijy, vijz, tx, ty, tz, mu);
         acc[kMU][l] = std::max(acc[kMU][l], k < np ? -mu : 0.0);
         acc[kAX][l] += mj * tx;
         acc[kAY][l] += mj * ty;
@@ -421,13 +442,13 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
 }
 
 // Second pass of the compatible energy update: C_i = sum m_j a_j.t_ij, D_i = sum m_j a_old_j.t_ij.
-template <bool STR, bool AS, bool PER, bool IFC, bool XS, bool VH>
+template <bool STR, int ASM, bool PER, bool IFC, bool XS, bool VH>
 void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid& g) {
   const std::uint64_t* off = g.offsets();
   const std::uint32_t* idx = g.indices();
   const PairIn* Q = P.q;
   const AccIn* A = P.qa;
-  constexpr bool pad = !AS && !IFC;
+  constexpr bool pad = ASM != 2 && !IFC;
   const std::uint32_t dummy = std::uint32_t(P.nt);
 #pragma omp parallel for schedule(dynamic, 128)
   for (std::uint64_t i = 0; i < P.n; ++i) {
@@ -451,8 +472,9 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
         const PairIn& qj = Q[j];
         const PairGeom g = pair_geometry<PER, VH>(K, qi, qj);
         double tx, ty, tz, mu;
-        PairTerm<STR, AS, PER, IFC>::eval(P, K, i, j, qi, qj, g.dx, g.dy, g.dz, g.r2, g.hij, g.w,
-                                          g.gx, g.gy, g.gz, g.vijx, g.vijy, g.vijz, tx, ty, tz, mu);
+        PairTerm<STR, ASM, PER, IFC>::eval(P, K, i, j, qi, qj, g.dx, g.dy, g.dz, g.r2, g.hij, g.w,
+                                           g.gx, g.gy, g.gz, g.vijx, g.vijy, g.vijz, tx, ty, tz,
+                                           mu);
         const AccIn& aj = A[j];
         Cl[l] += qj.m * (aj.ax * tx + aj.ay * ty + aj.az * tz);
         Dl[l] += qj.m * (aj.aox * tx + aj.aoy * ty + aj.aoz * tz);
@@ -471,13 +493,18 @@ using ForceFn = std::uint64_t (*)(const Solver::Ptrs&, const PairConsts&, const 
                                   const std::vector<MaterialParams>&);
 using EnergyFn = void (*)(const Solver::Ptrs&, const PairConsts&, const NeighbourGrid&);
 
+// Bit 1: artificial stress, bit 7 (force) / 6 (energy): with an exponent that is not a small
+// integer (the scalar pow path).
+template <int Bits> constexpr int asm_of(int general_bit) {
+  return (Bits & 2) ? ((Bits & general_bit) ? 2 : 1) : 0;
+}
 template <int Bits> ForceFn force_entry() {
   constexpr bool corr = (Bits & 64) && (Bits & 1); // the correction only with strength
-  return &force_loop<bool(Bits & 1), bool(Bits & 2), bool(Bits & 4), bool(Bits & 8),
+  return &force_loop<bool(Bits & 1), asm_of<Bits>(128), bool(Bits & 4), bool(Bits & 8),
                      bool(Bits & 16), bool(Bits & 32), corr>;
 }
 template <int Bits> EnergyFn energy_entry() {
-  return &energy_loop<bool(Bits & 1), bool(Bits & 2), bool(Bits & 4), bool(Bits & 8),
+  return &energy_loop<bool(Bits & 1), asm_of<Bits>(64), bool(Bits & 4), bool(Bits & 8),
                       bool(Bits & 16), bool(Bits & 32)>;
 }
 template <int... I>
@@ -618,10 +645,13 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
           throw InputError(o.str());
         }
     }
+  const bool restart = ps_.meta.attrs.count("solver.restart") != 0;
+  if (restart && !ps_.has("rl"))
+    throw InputError("checkpoint lacks the column 'rl' (list radii): it was written by an older "
+                     "sphsolve; start the run again from its particle file");
   setup_columns();
   bind();
 
-  const bool restart = ps_.meta.attrs.count("solver.restart") != 0;
   if (!restart) check_symmetry_side();
   if (restart) {
     auto& A = ps_.meta.attrs;
@@ -654,7 +684,7 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
       skip_[i] = dormant_[p_->body[i]];
     make_mirrors(cutoff);
     grid_.build(p_->xr, p_->yr, p_->zr, p_->nt, cutoff, box_, dom_lo_.data(), skip_.data(), p_->id,
-                p_->n);
+                p_->n, p_->rl);
     initialised_ = true;
     A.erase("solver.restart");
   } else {
@@ -679,7 +709,7 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     for (std::uint64_t i = 0; i < n; ++i)
       h_max_ = std::max(h_max_, p_->h[i]);
     h_max_ = comm_.max(h_max_);
-    skin_ = 0.3 * h_max_;
+    skin_ = kSkin * h_max_;
   }
 }
 
@@ -733,6 +763,7 @@ void Solver::setup_columns() {
   for (const char* c : {"xr", "yr", "zr"})
     f64(c, kCheckpoint, "m");
   f64("mumax", kCheckpoint, "m/s");
+  f64("rl", kCheckpoint, "m"); // list radius at the last build
   ps_.add("disturbed", ColumnType::u8, kCheckpoint, "1");
   ps_.add("active", ColumnType::u8, kScratch, "1");
   ps_.add("lone", ColumnType::u8, kCheckpoint, "1"); // no neighbour within the kernel support
@@ -793,6 +824,7 @@ void Solver::bind() {
   P.drho = ps_.f64("drho"), P.Q = ps_.f64("Q"), P.Cc = ps_.f64("Cc"), P.erate = ps_.f64("erate");
   P.xr = ps_.f64("xr"), P.yr = ps_.f64("yr"), P.zr = ps_.f64("zr");
   P.mumax = ps_.f64("mumax");
+  P.rl = ps_.f64("rl");
   P.disturbed = ps_.u8("disturbed"), P.active = ps_.u8("active"), P.lone = ps_.u8("lone");
   P.vpx = ps_.f64("vpx"), P.vpy = ps_.f64("vpy"), P.vpz = ps_.f64("vpz");
   P.rhop = ps_.f64("rhop"), P.ep = ps_.f64("ep"), P.hp = ps_.f64("hp"), P.Pr = ps_.f64("Pr");
@@ -860,13 +892,20 @@ void Solver::rebuild() {
   remove_outside();
   n_global_ = comm_.sum(std::uint64_t(p_->n));
   if (n_global_ == 0) throw RuntimeFailure("every particle has left the domain");
-  double hmax = 0;
-  for (std::uint64_t i = 0; i < p_->n; ++i)
-    hmax = std::max(hmax, p_->h[i]);
-  hmax = comm_.max(hmax);
-  if (scene_.physics.variable_h) hmax *= 1.1; // room for h to grow before the next rebuild
-  h_max_ = hmax;
-  const double cutoff = 2.0 * h_max_ + skin_;
+  // List radii: i lists j when r < rl_i + rl_j, rl = g h + s/2 with the skin s = 0.3 h and
+  // g = 1.1 with variable h (room to grow), else 1: each pair's own support h_i + h_j plus the
+  // two half skins, so a body of fine spacing next to a coarse one gets short lists of its own
+  // (with equal h exactly the old single cutoff 2 h + s). The cells are sized to the largest.
+  const double g = scene_.physics.variable_h ? 1.1 : 1.0;
+  double hmax = 0, rmax = 0;
+  for (std::uint64_t i = 0; i < p_->n; ++i) {
+    const double hi = p_->h[i];
+    p_->rl[i] = g * hi + 0.5 * (kSkin * hi);
+    hmax = std::max(hmax, hi);
+    rmax = std::max(rmax, p_->rl[i]);
+  }
+  h_max_ = g * comm_.max(hmax);
+  const double cutoff = 2.0 * comm_.max(rmax);
   if (comm_.distributed()) distribute(false);
   sort_owned(p_->x, p_->y, p_->z, cutoff);
   std::memcpy(p_->xr, p_->x, p_->n * sizeof(double));
@@ -876,7 +915,7 @@ void Solver::rebuild() {
   if (comm_.distributed()) make_ghosts(cutoff);
   make_mirrors(cutoff);
   grid_.build(p_->x, p_->y, p_->z, p_->nt, cutoff, box_, dom_lo_.data(),
-              skip_.empty() ? nullptr : skip_.data(), p_->id, p_->n);
+              skip_.empty() ? nullptr : skip_.data(), p_->id, p_->n, p_->rl);
 }
 
 void Solver::sort_owned(const double* x, const double* y, const double* z, double cutoff) {
@@ -885,10 +924,11 @@ void Solver::sort_owned(const double* x, const double* y, const double* z, doubl
   bind();
 }
 
-// The lists hold every pair within 2 h_max + skin at the build. A pair can have come within
-// 2 h_max since only if its separation changed by more than the skin, |d_i - d_j| > skin with d
-// the displacements since the build. If every d lies within skin/2 of one common vector c, no
-// pair can have (|d_i - d_j| <= |d_i - c| + |d_j - c|). Taking c as the centre of the bounding box
+// The lists hold every pair within rl_i + rl_j at the build (rl: list radius, h plus half a
+// skin). A pair (i, j) needs to be listed when r < h_i + h_j (h as now); since the build r has
+// changed by at most |d_i - d_j|, d the displacements. If every particle has
+// h_i + |d_i - c| <= rl_i for one common vector c, every such pair was listed:
+// r_build <= r + |d_i - c| + |d_j - c| < rl_i + rl_j. Taking c as the centre of the bounding box
 // of the displacements (not 0) means that two bodies in uniform relative motion, such as a
 // projectile and its target, rebuild half as often as with c = 0. Mirror images (symmetry planes)
 // have the reflected displacements, so the box is symmetrised along reflected axes.
@@ -897,18 +937,12 @@ bool Solver::needs_rebuild() const {
   double lo[3], hi[3];
   {
     double l0 = 1e300, l1 = 1e300, l2 = 1e300, h0 = -1e300, h1 = -1e300, h2 = -1e300;
-    bool grow = false;
-#pragma omp parallel for reduction(min                                                             \
-                                   : l0, l1, l2) reduction(max                                     \
-                                                           : h0, h1, h2) reduction(||              \
-                                                                                   : grow)
+#pragma omp parallel for reduction(min : l0, l1, l2) reduction(max : h0, h1, h2)
     for (std::uint64_t i = 0; i < P.n; ++i) {
       const double dx = P.x[i] - P.xr[i], dy = P.y[i] - P.yr[i], dz = P.z[i] - P.zr[i];
       l0 = std::min(l0, dx), l1 = std::min(l1, dy), l2 = std::min(l2, dz);
       h0 = std::max(h0, dx), h1 = std::max(h1, dy), h2 = std::max(h2, dz);
-      if (P.hp[i] > h_max_) grow = true;
     }
-    if (comm_.any(grow)) return true;
     lo[0] = l0, lo[1] = l1, lo[2] = l2, hi[0] = h0, hi[1] = h1, hi[2] = h2;
   }
   const int sm = scene_.run.symmetry_mask();
@@ -923,13 +957,13 @@ bool Solver::needs_rebuild() const {
     }
     c[a] = 0.5 * (lo[a] + hi[a]);
   }
-  const double lim = 0.25 * skin_ * skin_; // (skin/2)^2
   bool need = false;
 #pragma omp parallel for reduction(|| : need)
   for (std::uint64_t i = 0; i < P.n; ++i) {
     const double dx = P.x[i] - P.xr[i] - c[0], dy = P.y[i] - P.yr[i] - c[1],
                  dz = P.z[i] - P.zr[i] - c[2];
-    if (dx * dx + dy * dy + dz * dz > lim) need = true;
+    const double room = P.rl[i] - P.hp[i]; // what is left of the half skin
+    if (!(room > 0.0) || dx * dx + dy * dy + dz * dz > room * room) need = true;
   }
   return comm_.any(need);
 }
@@ -1051,20 +1085,23 @@ void Solver::force_pass() {
   K.bulk = bulk_.data();
   K.nb = int(ps_.meta.body_names.size());
 
-  static const auto ftab = force_table(std::make_integer_sequence<int, 128>{});
-  static const auto etab = energy_table(std::make_integer_sequence<int, 64>{});
+  const double ni = std::nearbyint(K.as_n);
+  K.as_ni = (ni == K.as_n && ni >= 0.0 && ni <= 16.0) ? int(ni) : -1;
+  static const auto ftab = force_table(std::make_integer_sequence<int, 256>{});
+  static const auto etab = energy_table(std::make_integer_sequence<int, 128>{});
   const int fx = effect_bits(scene_, box_, any_pressure_only_);
+  const int general = K.as_ni < 0 && (fx & 2) ? 1 : 0;
   if (compatible_) { // keep the previous accelerations for the energy sums D
     std::memcpy(P.aox, P.ax, P.n * sizeof(double));
     std::memcpy(P.aoy, P.ay, P.n * sizeof(double));
     std::memcpy(P.aoz, P.az, P.n * sizeof(double));
   }
   pack_pair_inputs();
-  pair_evals_ += ftab[fx](P, K, grid_, mats_);
+  pair_evals_ += ftab[fx | general << 7](P, K, grid_, mats_);
   if (compatible_) {
     refresh_ghosts(3);
     pack_accelerations();
-    etab[fx & 63](P, K, grid_);
+    etab[(fx & 63) | general << 6](P, K, grid_);
   }
   check_finite_rates();
 }
@@ -1097,6 +1134,19 @@ void Solver::pack_pair_inputs() {
     }
   }
   P.q = q;
+  if (P.R[0]) { // artificial stress; its dummy row brings f = 0 (W = 0 far away) and R = 0
+    if (pks_.size() < n + 1) pks_.resize(n + 1);
+    AsIn* a = pks_.data();
+    a[n] = AsIn{};
+    a[n].wdp = 1.0;
+#pragma omp parallel for schedule(static)
+    for (std::uint64_t i = 0; i < n; ++i) {
+      for (int c = 0; c < 6; ++c)
+        a[i].R[c] = P.R[c][i];
+      a[i].wdp = P.wdp[i];
+    }
+    P.qs = a;
+  }
 }
 
 void Solver::pack_accelerations() {
@@ -1554,11 +1604,62 @@ void Solver::update_dormancy() {
     skip_[i] = dormant_[P.body[i]];
 }
 
-ParticleStore Solver::retire_body(int b) {
+ParticleStore Solver::retire_body(int b, std::uint64_t* debris) {
   drop_ghosts();
+  // The body's connected pieces (links within kRetireLink spacings, as sphpost's pieces), found
+  // over all of its particles sorted by id, so that the choice does not depend on the ranks.
+  struct Row {
+    std::uint64_t id;
+    double x, y, z, s, m;
+  };
+  std::vector<Row> rows;
+  for (std::uint64_t i = 0; i < p_->n; ++i)
+    if (p_->body[i] == b)
+      rows.push_back({p_->id[i], p_->x[i], p_->y[i], p_->z[i], p_->sp[i], p_->m[i]});
+  if (comm_.distributed()) {
+    std::vector<char> mine(rows.size() * sizeof(Row));
+    if (!rows.empty()) std::memcpy(mine.data(), rows.data(), mine.size());
+    rows.clear();
+    for (const auto& buf : comm_.allgather(mine)) {
+      const std::size_t k = buf.size() / sizeof(Row);
+      rows.resize(rows.size() + k);
+      if (k) std::memcpy(&rows[rows.size() - k], buf.data(), k * sizeof(Row));
+    }
+  }
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& c) { return a.id < c.id; });
+  const std::size_t nb = rows.size();
+  std::vector<double> x(nb), y(nb), z(nb), s(nb);
+  for (std::size_t a = 0; a < nb; ++a) {
+    x[a] = rows[a].x;
+    y[a] = rows[a].y;
+    z[a] = rows[a].z;
+    s[a] = rows[a].s;
+  }
+  UnionFind uf = link_points(nb, x.data(), y.data(), z.data(), s.data(), kRetireLink);
+  // The main piece: the most massive (ties: more particles, then the lowest id first).
+  std::vector<double> mass(nb, 0.0);
+  std::vector<std::uint32_t> first(nb, std::uint32_t(-1));
+  for (std::size_t a = 0; a < nb; ++a) {
+    const std::uint32_t r = uf.find(std::uint32_t(a));
+    mass[r] += rows[a].m;
+    first[r] = std::min(first[r], std::uint32_t(a));
+  }
+  std::uint32_t best = 0;
+  for (std::uint32_t r = 0; r < nb; ++r) {
+    if (uf.find(r) != r) continue;
+    const auto key = [&](std::uint32_t q) {
+      return std::make_tuple(mass[q], uf.size[q], -double(first[q]));
+    };
+    if (uf.find(best) != best || key(r) > key(best)) best = r;
+  }
+  std::vector<std::uint64_t> main_ids;
+  for (std::size_t a = 0; a < nb; ++a)
+    if (uf.find(std::uint32_t(a)) == best) main_ids.push_back(rows[a].id);
+  if (debris) *debris = nb - main_ids.size();
+
   std::vector<std::uint8_t> mine(p_->n), rest(p_->n);
   for (std::uint64_t i = 0; i < p_->n; ++i) {
-    mine[i] = p_->body[i] == b;
+    mine[i] = p_->body[i] == b && std::binary_search(main_ids.begin(), main_ids.end(), p_->id[i]);
     rest[i] = !mine[i];
   }
   ParticleStore out = ps_;

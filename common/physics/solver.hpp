@@ -21,6 +21,7 @@ namespace sph {
 
 struct PairIn; // packed pair-loop inputs (solver_ptrs.hpp)
 struct AccIn;
+struct AsIn;
 
 /// Global sums of the state, for the diagnostics log and the conservation tests.
 struct Diagnostics {
@@ -74,9 +75,14 @@ public:
 
   /// Stores the run scalars a restart needs into particles().meta.attrs.
   void store_restart_attrs();
-  /// Removes the particles of `body` and returns them (stages: retire a body). On several
-  /// ranks rank 0 gets all of them (as gather()), the others an empty set.
-  ParticleStore retire_body(int body);
+  /// Stages: retires `body`. Its main piece (the most massive set of its particles linked
+  /// within kRetireLink lattice spacings, e.g. a plate with its hole) leaves the run and is
+  /// returned; the detached rest (its fragments in the debris cloud) stays in the run. On several
+  /// ranks rank 0 gets the piece (as gather()), the others an empty set. `debris`, if given,
+  /// receives the number of the body's particles left in the run (on every rank).
+  ParticleStore retire_body(int body, std::uint64_t* debris = nullptr);
+  /// Link distance of a retired body's main piece, in lattice spacings (sphpost's pieces too).
+  static constexpr double kRetireLink = 1.5;
 
   const Comm& comm() const { return comm_; }
   /// Particles this rank owns (all of them on one rank).
@@ -116,6 +122,7 @@ private:
   NeighbourGrid grid_;
   PeriodicBox box_;
   double skin_ = 0, h_max_ = 0;
+  static constexpr double kSkin = 0.3; ///< list skin, in smoothing lengths of each particle
   double time_ = 0, dt_ = 0;
   std::int64_t step_ = 0;
   std::string limiter_;
@@ -180,6 +187,7 @@ private:
   std::unique_ptr<Ptrs> p_;
   std::vector<PairIn> pk_; ///< packed pair-loop inputs (solver_ptrs.hpp), rebuilt each pass
   std::vector<AccIn> pka_; ///< packed accelerations for the compatible energy pass
+  std::vector<AsIn> pks_;  ///< packed artificial stress (with it on)
   void pack_pair_inputs();
   void pack_accelerations();
 

@@ -20,6 +20,12 @@ struct alignas(64) AccIn {
   double ax, ay, az, aox, aoy, aoz, pad[2];
 };
 
+/// Packed artificial-stress inputs (with artificial stress on): the tensor R (xx, yy, zz, xy, xz,
+/// yz) and W(dp, h).
+struct alignas(64) AsIn {
+  double R[6], wdp, pad;
+};
+
 struct Solver::Ptrs {
   std::uint64_t n = 0;  ///< owned particles (the loops run over these)
   std::uint64_t nt = 0; ///< owned + ghost rows
@@ -31,13 +37,14 @@ struct Solver::Ptrs {
   double *eps_p = nullptr, *edot = nullptr, *dmg = nullptr, *cl = nullptr;
   std::uint8_t* failed = nullptr;
   double *ax, *ay, *az, *drho, *dh = nullptr, *h0 = nullptr, *Q, *Cc, *erate;
-  double *xr, *yr, *zr, *mumax;
+  double *xr, *yr, *zr, *mumax, *rl;
   std::uint8_t *disturbed, *active, *lone = nullptr;
   double *vpx, *vpy, *vpz, *rhop, *ep, *hp, *Pr;
   double *aox, *aoy, *aoz, *B, *Dd;
   double *xsx = nullptr, *xsy = nullptr, *xsz = nullptr, *wdp = nullptr;
   const PairIn* q = nullptr; ///< packed pair inputs, nt rows (set by force_pass)
   const AccIn* qa = nullptr; ///< packed accelerations, nt rows (compatible energy only)
+  const AsIn* qs = nullptr;  ///< packed artificial stress, nt + 1 rows (set by force_pass)
 };
 
 } // namespace sph

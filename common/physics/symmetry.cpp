@@ -113,6 +113,7 @@ void Solver::make_mirrors(double cutoff) {
     P.mat[r] = P.mat[s];
     P.m[r] = P.m[s];
     P.sp[r] = P.sp[s];
+    P.rl[r] = P.rl[s];
     double* c[6] = {P.x, P.y, P.z, P.xr, P.yr, P.zr};
     for (int q = 0; q < 6; ++q) {
       const int a = q % 3;

@@ -184,6 +184,81 @@ TEST(Solver, EnergyAndMomentumConservedToRoundOffWithoutStrength) {
   EXPECT_EQ(d1.mass, d0.mass);
 }
 
+// Bodies of different lattice spacing: a fine sphere (0.1 mm) onto a coarse plate (0.3 mm).
+ParticleStore fine_sphere_on_coarse_plate() {
+  ParticleStore ps;
+  const double rho = library_material("Al2024-T3", "m").rho0;
+  add_block(ps, {-1.5e-3, -1.5e-3, -0.9e-3}, {1.5e-3, 1.5e-3, 0}, 3e-4, rho, {0, 0, 0}, 0, 0);
+  add_sphere(ps, {0, 0, 0.65e-3}, 0.6e-3, 1e-4, rho, {0, 0, -2000}, 1, 0);
+  ps.meta.body_names = {"a", "b"};
+  ps.meta.material_names = {"Al2024-T3"};
+  return ps;
+}
+
+TEST(Solver, MixedSpacingsConserveMomentumAndEnergy) {
+  // Each pair's kernel uses h_ij = (h_i + h_j)/2, so the pair forces are equal and opposite
+  // between particles of different h too (with h_i alone, i would push j with another force
+  // than j pushes i, and i could see j without j seeing i).
+  Scene sc = parse_scene(
+      base_scene("strength = false\nfailure = false\n", "end_time = 1\nquiet_skipping = false"),
+      "t");
+  Solver s(sc, fine_sphere_on_coarse_plate());
+  const Diagnostics d0 = s.diagnostics();
+  for (int k = 0; k < 120; ++k)
+    s.step();
+  const Diagnostics d1 = s.diagnostics();
+  ASSERT_GT(d1.e_int, 0.05 * d0.e_total()); // they met
+  EXPECT_NEAR(d1.pz / d0.pz, 1.0, 1e-11);
+  EXPECT_LT(std::fabs(d1.px) + std::fabs(d1.py), 1e-11 * std::fabs(d0.pz));
+  EXPECT_NEAR(d1.e_total() / d0.e_total(), 1.0, 1e-11);
+}
+
+TEST(Solver, ListsOfAFineBodyNextToACoarseOneAreSizedToItsOwnSupport) {
+  // j is listed for i when r < rl_i + rl_j (rl = 1.15 h): a fine particle inside the sphere
+  // lists its fine neighbours within 2.3 h_fine = 0.276 mm (about 88 on the lattice), not
+  // everything within the coarse plate's 2.3 h_coarse = 0.83 mm (about 2,300).
+  Scene sc = parse_scene(base_scene("strength = false\nfailure = false\n", "end_time = 1"), "t");
+  Solver s(sc, fine_sphere_on_coarse_plate());
+  s.step();
+  const ParticleStore& ps = s.particles();
+  const double* x = ps.f64(col::x);
+  const double* y = ps.f64(col::y);
+  const double* z = ps.f64(col::z);
+  const std::uint64_t* off = s.grid().offsets();
+  std::uint64_t longest_fine = 0, checked = 0;
+  for (std::uint64_t i = 0; i < s.owned_count(); ++i) {
+    if (ps.i32(col::body)[i] != 1) continue;
+    if (std::hypot(x[i], y[i], z[i] - 0.65e-3) > 0.3e-3) continue; // well inside the sphere
+    longest_fine = std::max(longest_fine, off[i + 1] - off[i]);
+    ++checked;
+  }
+  ASSERT_GT(checked, 10u);
+  EXPECT_GE(longest_fine, 80u);       // the whole support and skin ...
+  EXPECT_LE(longest_fine, 100u);      // ... and not more
+  EXPECT_GT(s.grid().cutoff(), 8e-4); // the cells are sized to the coarse plate
+}
+
+TEST(Solver, ArtificialStressVectorAndPowPathsAgree) {
+  // n = 4 takes the vectorised integer-power path, n = 4 + 1e-12 the scalar pow path: the same
+  // physics to round-off.
+  auto run = [](const char* n) {
+    Scene sc = parse_scene(base_scene(std::string("strength = true\nfailure = true\n"
+                                                  "artificial_stress = { epsilon = 0.3, n = ") +
+                                          n + " }\n",
+                                      "end_time = 1"),
+                           "t");
+    Solver s(sc, sphere_on_plate(2.5e-4));
+    for (int k = 0; k < 60; ++k)
+      s.step();
+    return s.diagnostics();
+  };
+  const Diagnostics a = run("4"), b = run("4.000000000001");
+  ASSERT_GT(a.e_int, 1.0);
+  EXPECT_NEAR(a.e_int / b.e_int, 1.0, 1e-8);
+  EXPECT_NEAR(a.e_kin / b.e_kin, 1.0, 1e-8);
+  EXPECT_EQ(a.step, b.step);
+}
+
 TEST(Solver, EnergyConservedWithStrengthAndFailure) {
   Scene sc = parse_scene(base_scene("strength = true\nfailure = true\n", "end_time = 1"), "t");
   Solver s(sc, sphere_on_plate(2e-4));
@@ -284,6 +359,51 @@ shape = { type = "box", min = [0.01, -0.001, -0.001], max = [0.012, 0.001, 0.001
   EXPECT_GT(a.diagnostics().e_int, 0.0); // the impact happened
   EXPECT_EQ(a.time(), b.time());
   expect_same_state(a.particles(), b.particles());
+}
+
+TEST(Solver, RetiringABodyRemovesItsMainPieceAndKeepsItsDetachedDebris) {
+  // Body a: a plate (8 x 8 x 2 particles) and two detached fragments of a (2 x 2 x 2 each), one
+  // flying off, one at rest 1 mm away; body b elsewhere. Retiring a takes the plate only.
+  const double rho = library_material("Al2024-T3", "m").rho0;
+  const double dx = 1e-4;
+  ParticleStore ps;
+  add_block(ps, {0, 0, -2 * dx}, {8 * dx, 8 * dx, 0}, dx, rho, {0, 0, 0}, 0, 0);
+  add_block(ps, {0, 0, -22 * dx}, {2 * dx, 2 * dx, -20 * dx}, dx, rho, {0, 0, -2000}, 0, 0);
+  add_block(ps, {20 * dx, 0, 0}, {22 * dx, 2 * dx, 2 * dx}, dx, rho, {0, 0, 0}, 0, 0);
+  add_block(ps, {0, 0, 40 * dx}, {4 * dx, 4 * dx, 44 * dx}, dx, rho, {0, 0, 0}, 1, 0);
+  ps.meta.body_names = {"a", "b"};
+  ps.meta.material_names = {"Al2024-T3"};
+  for (std::uint64_t i = 0; i < ps.size(); ++i)
+    ps.u64(col::id)[i] = 1000 + i; // plate 1000..1127, fragments 1128..1135, 1136..1143
+  Solver s(parse_scene(base_scene("strength = true\nfailure = false\n",
+                                  "end_time = 1\nquiet_skipping = false\n"),
+                       "t"),
+           ps);
+  s.step();
+  std::uint64_t debris = 0;
+  ParticleStore gone = s.retire_body(0, &debris);
+  ASSERT_EQ(gone.size(), 128u);
+  EXPECT_EQ(debris, 16u);
+  for (std::uint64_t i = 0; i < gone.size(); ++i) {
+    EXPECT_LT(gone.u64(col::id)[i], 1128u);
+    EXPECT_EQ(gone.i32(col::body)[i], 0);
+  }
+  ASSERT_EQ(s.owned_count(), 16u + 64u);
+  std::uint64_t left_a = 0;
+  for (std::uint64_t i = 0; i < s.owned_count(); ++i)
+    if (s.particles().i32(col::body)[i] == 0) {
+      ++left_a;
+      EXPECT_GE(s.particles().u64(col::id)[i], 1128u);
+    }
+  EXPECT_EQ(left_a, 16u);
+  s.step(); // the run goes on with the debris
+  // Retiring a again takes the larger fragment... both weigh the same: the lower ids win.
+  gone = s.retire_body(0, &debris);
+  ASSERT_EQ(gone.size(), 8u);
+  EXPECT_EQ(debris, 8u);
+  for (std::uint64_t i = 0; i < gone.size(); ++i)
+    EXPECT_LT(gone.u64(col::id)[i], 1136u);
+  EXPECT_EQ(s.owned_count(), 8u + 64u);
 }
 
 TEST(Solver, DtInitialCapsOnlyTheFirstStep) {
