@@ -115,3 +115,49 @@ TEST(Neighbours, CellOrderIsTotalAndDeterministic) {
   for (int i = 0; i < 100; ++i)
     EXPECT_EQ(s[i], std::uint64_t(i));
 }
+
+TEST(Neighbours, PerParticleRadiiListPairsWithinTheSumOfTheirRadii) {
+  // A fine block (radius 1), a coarse block beside it (radius 3) and a few scattered coarse
+  // points: j is listed for i exactly when |x_i - x_j| < r_i + r_j (brute force), with mixed
+  // and with equal radii.
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0, 1);
+  Pts p;
+  std::vector<double> r;
+  auto add = [&](double x0, double w, int n, double rad) {
+    for (int i = 0; i < n; ++i) {
+      p.x.push_back(x0 + w * u(rng));
+      p.y.push_back(w * u(rng));
+      p.z.push_back(w * u(rng));
+      r.push_back(rad);
+    }
+  };
+  add(0.0, 10.0, 1500, 1.0);
+  add(10.0, 20.0, 600, 3.0);
+  add(-30.0, 80.0, 40, 3.0);
+  auto brute_r = [&] {
+    std::set<std::pair<std::uint32_t, std::uint32_t>> s;
+    for (std::uint32_t i = 0; i < p.x.size(); ++i)
+      for (std::uint32_t j = 0; j < p.x.size(); ++j) {
+        const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+        const double c = r[i] + r[j];
+        if (i != j && dx * dx + dy * dy + dz * dz < c * c) s.insert({i, j});
+      }
+    return s;
+  };
+  auto lists = [&](double cutoff) {
+    NeighbourGrid g;
+    g.build(p.x.data(), p.y.data(), p.z.data(), p.x.size(), cutoff, {}, nullptr, nullptr, nullptr,
+            ~std::uint64_t(0), r.data());
+    std::set<std::pair<std::uint32_t, std::uint32_t>> got;
+    for (std::uint32_t i = 0; i < p.x.size(); ++i)
+      for (auto k = g.offsets()[i]; k < g.offsets()[i + 1]; ++k)
+        EXPECT_TRUE(got.insert({i, g.indices()[k]}).second) << "duplicate neighbour";
+    return got;
+  };
+  const auto want = brute_r();
+  ASSERT_GT(want.size(), 10000u);
+  EXPECT_EQ(lists(6.0), want);
+  std::fill(r.begin(), r.end(), 1.5);
+  EXPECT_EQ(lists(3.0), brute_r());
+}
