@@ -64,6 +64,15 @@ echo "== (d) double-bumper scene, first 1 us (327,796 particles; bumper 2 and ba
 DB="$HERE/../cases/double-bumper/scene.toml"
 run_case "(d) quiet skipping + dormant bodies" "$DB" --threads 2 --set 'run.end_time=1 us'
 run_case "(d) quiet skipping off" "$DB" --threads 2 --set 'run.end_time=1 us' --set run.quiet_skipping=false
+echo
+echo "== (d) the whole double-bumper run (120 us) at twice the spacing (0.8 / 0.5 / 1.0 mm, 41,832 particles) =="
+# The full-resolution whole run takes hours each way (cases/double-bumper/README.md); this is the
+# same scene, stages and physics at 1/8 of the particles. "Off": no quiet skipping, no dormant
+# bodies, bumper 1 not retired.
+DB2=(--set 'discretization.spacing=0.8 mm' --set 'body.bumper2.spacing=0.5 mm' --set 'body.backwall.spacing=1.0 mm')
+run_case "(d) whole run, skipping + stages" "$DB" --threads 2 "${DB2[@]}"
+run_case "(d) whole run, skipping and stages off" "$DB" --threads 2 "${DB2[@]}" \
+  --set run.quiet_skipping=false --set 'body.bumper1.retire_time=1 s'
 for b in "$BIN"/bench_*; do
   [[ -x $b ]] && { echo; echo "== $(basename "$b") =="; "$b" --benchmark_min_time=0.2; }
 done

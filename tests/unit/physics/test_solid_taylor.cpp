@@ -25,9 +25,13 @@
 //   D0/dx = 16 (  20384 particles):  L_f 15.74 mm ( +6.4 %), R_f 7.69 mm ( -8.4 %)
 //   D0/dx = 24 (  66304 particles):  L_f 15.58 mm ( +5.3 %), R_f 7.99 mm ( -4.8 %)
 //   D0/dx = 32 ( 160776 particles):  L_f 15.33 mm ( +3.6 %), R_f 8.94 mm ( +6.4 %)
+//   D0/dx = 40 ( 310944 particles):  L_f 15.08 mm ( +1.9 %), R_f 9.09 mm ( +8.3 %)
+//   (40: SPH_TAYLOR_ND=40 test_physics --gtest_filter=SolidTaylorLong.OneResolution*, 481 s on
+//   one thread, 2026-12-15)
 // L_f falls toward the experiment (the order-1.9 fit of 8/16/24 gives 15.44 mm, +4.3 %; 32 lies
-// below it). The footprint overshoots at 32: the rim flows out along the frictionless wall,
-// which the experiment's friction holds back. `make test` runs D0/dx = 8 (a coarse band) and
+// below it). The footprint overshoots from 32 on and grows with resolution (+6.4 %, +8.3 %): the
+// rim flows out along the frictionless wall, which the experiment's friction holds back; the
+// frictionless model converges away from the experiment's footprint, not toward it. `make test` runs D0/dx = 8 (a coarse band) and
 // D0/dx = 32 (L_f within 5 % of the experiment; R_f held to 10 %, a 5 % miss reported); the
 // "long" test (CTest label long) runs the convergence and checks the extrapolated L_f within
 // 5 %.
