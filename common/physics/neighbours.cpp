@@ -76,6 +76,50 @@ std::uint64_t key_of(const CellFrame& f, double x, double y, double z) {
   return pack(i, j, k);
 }
 
+// The neighbours of particle i (at xi, yi, zi) among nc candidates, written to `out`: those
+// with r^2 < (ri + cr)^2 (RAD, per-pair radii) or r^2 < c2, other than i itself. Returns their
+// count. Branch-free: every candidate is written, the count advances only for neighbours.
+template <bool RAD>
+std::uint64_t scan(double xi, double yi, double zi, double ri, double c2, std::uint32_t i,
+                   const double* cx, const double* cy, const double* cz, const double* cr,
+                   const std::uint32_t* cj, std::uint64_t nc, std::uint32_t* out) {
+  std::uint64_t s = 0, m = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  // Eight candidates at a time: the same products and sums in the same order as the scalar
+  // loop below (so the same lists), neighbours' indices compress-stored.
+  const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi);
+  const __m512d vr = _mm512_set1_pd(ri), vc2 = _mm512_set1_pd(c2);
+  const __m256i vi = _mm256_set1_epi32(int(i));
+  for (; s + 8 <= nc; s += 8) {
+    const __m512d rx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx + s));
+    const __m512d ry = _mm512_sub_pd(vy, _mm512_loadu_pd(cy + s));
+    const __m512d rz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz + s));
+    const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)),
+                                     _mm512_mul_pd(rz, rz));
+    __m512d lim = vc2;
+    if constexpr (RAD) {
+      const __m512d c = _mm512_add_pd(vr, _mm512_loadu_pd(cr + s));
+      lim = _mm512_mul_pd(c, c);
+    }
+    const __m256i j8 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cj + s));
+    const __mmask8 k = _mm512_cmp_pd_mask(r2, lim, _CMP_LT_OQ) & _mm256_cmpneq_epi32_mask(j8, vi);
+    _mm256_mask_compressstoreu_epi32(out + m, k, j8);
+    m += std::uint64_t(std::popcount(unsigned(k)));
+  }
+#endif
+  for (; s < nc; ++s) {
+    const double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
+    double lim = c2;
+    if constexpr (RAD) {
+      const double c = ri + cr[s];
+      lim = c * c;
+    }
+    out[m] = cj[s];
+    m += (rx * rx + ry * ry + rz * rz < lim) & (cj[s] != i);
+  }
+  return m;
+}
+
 } // namespace
 
 std::vector<std::uint64_t> NeighbourGrid::cell_order(const double* x, const double* y,
@@ -229,59 +273,11 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
             m += (rx * rx + ry * ry + rz * rz < c * c) & (cj[s] != i);
           }
         } else if (radius) {
-          std::uint64_t s = 0;
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-          // As below, with the pair's own cutoff (radius_i + radius_j)^2.
-          const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi);
-          const __m512d vr = _mm512_set1_pd(ri);
-          const __m256i vi = _mm256_set1_epi32(int(i));
-          for (; s + 8 <= nc; s += 8) {
-            const __m512d rx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx.data() + s));
-            const __m512d ry = _mm512_sub_pd(vy, _mm512_loadu_pd(cy.data() + s));
-            const __m512d rz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz.data() + s));
-            const __m512d r2 = _mm512_add_pd(
-                _mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)), _mm512_mul_pd(rz, rz));
-            const __m512d c = _mm512_add_pd(vr, _mm512_loadu_pd(cr.data() + s));
-            const __m256i j8 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cj.data() + s));
-            const __mmask8 k = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(c, c), _CMP_LT_OQ) &
-                               _mm256_cmpneq_epi32_mask(j8, vi);
-            _mm256_mask_compressstoreu_epi32(out + m, k, j8);
-            m += std::uint64_t(std::popcount(unsigned(k)));
-          }
-#endif
-          for (; s < nc; ++s) {
-            const double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
-            const double c = ri + cr[s];
-            out[m] = cj[s];
-            m += (rx * rx + ry * ry + rz * rz < c * c) & (cj[s] != i);
-          }
+          m = scan<true>(xi, yi, zi, ri, 0.0, i, cx.data(), cy.data(), cz.data(), cr.data(),
+                         cj.data(), nc, out);
         } else {
-          std::uint64_t s = 0;
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-          // Eight candidates at a time: the same products and sums in the same order as the
-          // scalar loop below (so the same lists), neighbours' indices compress-stored.
-          const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi);
-          const __m512d vc2 = _mm512_set1_pd(c2);
-          const __m256i vi = _mm256_set1_epi32(int(i));
-          for (; s + 8 <= nc; s += 8) {
-            const __m512d rx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx.data() + s));
-            const __m512d ry = _mm512_sub_pd(vy, _mm512_loadu_pd(cy.data() + s));
-            const __m512d rz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz.data() + s));
-            const __m512d r2 = _mm512_add_pd(
-                _mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)), _mm512_mul_pd(rz, rz));
-            const __m256i j8 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cj.data() + s));
-            const __mmask8 k =
-                _mm512_cmp_pd_mask(r2, vc2, _CMP_LT_OQ) & _mm256_cmpneq_epi32_mask(j8, vi);
-            _mm256_mask_compressstoreu_epi32(out + m, k, j8);
-            m += std::uint64_t(std::popcount(unsigned(k)));
-          }
-#endif
-          // Branch-free: every candidate is written, the count advances only for neighbours.
-          for (; s < nc; ++s) {
-            const double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
-            out[m] = cj[s];
-            m += (rx * rx + ry * ry + rz * rz < c2) & (cj[s] != i);
-          }
+          m = scan<false>(xi, yi, zi, 0.0, c2, i, cx.data(), cy.data(), cz.data(), nullptr,
+                          cj.data(), nc, out);
         }
         B.resize(at + m);
         count[i] = std::uint32_t(m);
