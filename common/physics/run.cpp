@@ -136,7 +136,8 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
     if (!ps.meta.attrs.count("solver.restart"))
       throw InputError("'" + ckpt + "' is not a sphsolve checkpoint (no solver state)");
     if (!ps.has("rl"))
-      throw InputError("'" + ckpt + "' lacks the column 'rl' (list radii): it was written by an "
+      throw InputError("'" + ckpt +
+                       "' lacks the column 'rl' (list radii): it was written by an "
                        "older sphsolve; start the run again from its particle file");
   } else {
     ps = read_particles(opt.particles);
