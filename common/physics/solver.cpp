@@ -216,7 +216,7 @@ inline void correct_gradient(double (&L)[3][3], const double (&M)[3][3]) {
 struct PairGeom {
   double dx, dy, dz, r2, hij, w, gx, gy, gz, vijx, vijy, vijz;
 };
-template <bool PER, bool VH>
+template <bool PER>
 inline PairGeom pair_geometry(const PairConsts& K, const PairIn& qi, const PairIn& qj) {
   PairGeom g;
   g.dx = qi.x - qj.x, g.dy = qi.y - qj.y, g.dz = qi.z - qj.z;
@@ -247,7 +247,7 @@ inline void sub_outer(double (*acc)[kLanes], int c0, std::uint32_t l, double V, 
 // with the dummy row `dummy` (the packed row after the last: far away, massless, so every term
 // it brings is an exact zero), so the vectorised loop runs without a scalar remainder. The
 // buffer is per thread and only grows.
-template <bool PER, bool VH, bool PAD>
+template <bool PER, bool PAD>
 inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const std::uint32_t* idx,
                                   std::uint64_t b, std::uint64_t e, const PairIn& qi,
                                   std::uint32_t dummy, std::vector<std::uint32_t>& jl) {
@@ -300,8 +300,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
     }
     const PairIn& qi = Q[i];
     const double hi = qi.h, rhoi = qi.rho;
-    const std::uint32_t np =
-        compact_list<PER, VH, pad>(Q, K, idx, off[i], off[i + 1], qi, dummy, jl);
+    const std::uint32_t np = compact_list<PER, pad>(Q, K, idx, off[i], off[i + 1], qi, dummy, jl);
     const std::uint32_t* J = jl.data();
     // Per-lane partial sums, reduced in a fixed order after the loop; lane l takes the list
     // entries l, l + kLanes, ... (with `pad`; else every entry goes to lane 0).
@@ -344,7 +343,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
         const std::uint32_t k = b + l;
         const std::uint32_t j = J[k];
         const PairIn& qj = Q[j];
-        const PairGeom pg = pair_geometry<PER, VH>(K, qi, qj);
+        const PairGeom pg = pair_geometry<PER>(K, qi, qj);
         const double dx = pg.dx, dy = pg.dy, dz = pg.dz, r2 = pg.r2, hij = pg.hij, w = pg.w;
         const double gx = pg.gx, gy = pg.gy, gz = pg.gz;
         const double vijx = pg.vijx, vijy = pg.vijy, vijz = pg.vijz;
@@ -442,7 +441,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
 }
 
 // Second pass of the compatible energy update: C_i = sum m_j a_j.t_ij, D_i = sum m_j a_old_j.t_ij.
-template <bool STR, int ASM, bool PER, bool IFC, bool XS, bool VH>
+template <bool STR, int ASM, bool PER, bool IFC>
 void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid& g) {
   const std::uint64_t* off = g.offsets();
   const std::uint32_t* idx = g.indices();
@@ -459,8 +458,7 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
       continue;
     }
     const PairIn& qi = Q[i];
-    const std::uint32_t np =
-        compact_list<PER, VH, pad>(Q, K, idx, off[i], off[i + 1], qi, dummy, jl);
+    const std::uint32_t np = compact_list<PER, pad>(Q, K, idx, off[i], off[i + 1], qi, dummy, jl);
     const std::uint32_t* J = jl.data();
     constexpr std::uint32_t W = pad ? kLanes : 1; // as in force_loop
     const std::uint32_t nk = (np + W - 1) / W * W;
@@ -470,7 +468,7 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
       for (std::uint32_t l = 0; l < W; ++l) {
         const std::uint32_t j = J[b + l];
         const PairIn& qj = Q[j];
-        const PairGeom g = pair_geometry<PER, VH>(K, qi, qj);
+        const PairGeom g = pair_geometry<PER>(K, qi, qj);
         double tx, ty, tz, mu;
         PairTerm<STR, ASM, PER, IFC>::eval(P, K, i, j, qi, qj, g.dx, g.dy, g.dz, g.r2, g.hij, g.w,
                                            g.gx, g.gy, g.gz, g.vijx, g.vijy, g.vijz, tx, ty, tz,
@@ -503,9 +501,8 @@ template <int Bits> ForceFn force_entry() {
   return &force_loop<bool(Bits & 1), asm_of<Bits>(128), bool(Bits & 4), bool(Bits & 8),
                      bool(Bits & 16), bool(Bits & 32), corr>;
 }
-template <int Bits> EnergyFn energy_entry() {
-  return &energy_loop<bool(Bits & 1), asm_of<Bits>(64), bool(Bits & 4), bool(Bits & 8),
-                      bool(Bits & 16), bool(Bits & 32)>;
+template <int Bits> EnergyFn energy_entry() { // XSPH and variable h do not enter this loop
+  return &energy_loop<bool(Bits & 1), asm_of<Bits>(64), bool(Bits & 4), bool(Bits & 8)>;
 }
 template <int... I>
 std::array<ForceFn, sizeof...(I)> force_table(std::integer_sequence<int, I...>) {
