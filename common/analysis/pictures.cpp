@@ -190,24 +190,24 @@ std::vector<double> field_values(const ParticleStore& ps, const std::string& fie
     const auto& c = ps.column(field);
     switch (c.type) {
     case ColumnType::f64: {
-      const auto& d = std::get<std::vector<double>>(c.data);
+      const auto& d = std::get<ColumnVec<double>>(c.data);
       std::copy(d.begin(), d.end(), v.begin());
       break;
     }
     case ColumnType::i32: {
-      const auto& d = std::get<std::vector<std::int32_t>>(c.data);
+      const auto& d = std::get<ColumnVec<std::int32_t>>(c.data);
       for (std::uint64_t i = 0; i < n; ++i)
         v[i] = d[i];
       break;
     }
     case ColumnType::u8: {
-      const auto& d = std::get<std::vector<std::uint8_t>>(c.data);
+      const auto& d = std::get<ColumnVec<std::uint8_t>>(c.data);
       for (std::uint64_t i = 0; i < n; ++i)
         v[i] = d[i];
       break;
     }
     case ColumnType::u64: {
-      const auto& d = std::get<std::vector<std::uint64_t>>(c.data);
+      const auto& d = std::get<ColumnVec<std::uint64_t>>(c.data);
       for (std::uint64_t i = 0; i < n; ++i)
         v[i] = static_cast<double>(d[i]);
       break;

@@ -66,16 +66,16 @@ void ParticleStore::add(const std::string& name, ColumnType type, unsigned flags
   Column c{name, type, flags, unit, {}};
   switch (type) {
   case ColumnType::f64:
-    c.data = std::vector<double>(n_, 0.0);
+    c.data = ColumnVec<double>(n_, 0.0);
     break;
   case ColumnType::i32:
-    c.data = std::vector<std::int32_t>(n_, 0);
+    c.data = ColumnVec<std::int32_t>(n_, 0);
     break;
   case ColumnType::u64:
-    c.data = std::vector<std::uint64_t>(n_, 0);
+    c.data = ColumnVec<std::uint64_t>(n_, 0);
     break;
   case ColumnType::u8:
-    c.data = std::vector<std::uint8_t>(n_, 0);
+    c.data = ColumnVec<std::uint8_t>(n_, 0);
     break;
   }
   cols_.push_back(std::move(c));
@@ -112,14 +112,14 @@ template <class T> T* ParticleStore::get(const std::string& name, ColumnType t) 
   if (c.type != t)
     throw RuntimeFailure("column '" + name + "' has type " + type_name(c.type) + ", not " +
                          type_name(t));
-  return std::get<std::vector<T>>(c.data).data();
+  return std::get<ColumnVec<T>>(c.data).data();
 }
 template <class T> const T* ParticleStore::get(const std::string& name, ColumnType t) const {
   const Column& c = column(name);
   if (c.type != t)
     throw RuntimeFailure("column '" + name + "' has type " + type_name(c.type) + ", not " +
                          type_name(t));
-  return std::get<std::vector<T>>(c.data).data();
+  return std::get<ColumnVec<T>>(c.data).data();
 }
 
 double* ParticleStore::f64(const std::string& n) {

@@ -2,6 +2,8 @@
 // stable 64-bit id per particle that survives reordering. Flags say which columns are
 // written to snapshots and to checkpoints. No per-particle neighbour storage lives here.
 #pragma once
+#include "common/core/column_alloc.hpp"
+
 #include <cstdint>
 #include <map>
 #include <string>
@@ -32,8 +34,8 @@ struct ParticleMeta {
 
 class ParticleStore {
 public:
-  using Data = std::variant<std::vector<double>, std::vector<std::int32_t>,
-                            std::vector<std::uint64_t>, std::vector<std::uint8_t>>;
+  using Data = std::variant<ColumnVec<double>, ColumnVec<std::int32_t>, ColumnVec<std::uint64_t>,
+                            ColumnVec<std::uint8_t>>;
   struct Column {
     std::string name;
     ColumnType type;

@@ -267,8 +267,8 @@ void write_file(const std::string& file, const ParticleStore& ps, unsigned mask)
       // Run scalars (solver state a restart needs): names and f64 values, same order.
       std::vector<std::string> names;
       ParticleStore::Column vals{"attr_values", ColumnType::f64, kCheckpoint, "1",
-                                 std::vector<double>{}};
-      auto& v = std::get<std::vector<double>>(vals.data);
+                                 ColumnVec<double>{}};
+      auto& v = std::get<ColumnVec<double>>(vals.data);
       for (const auto& [k, x] : ps.meta.attrs) {
         names.push_back(k);
         v.push_back(x);
@@ -601,7 +601,7 @@ void check_finite(const std::string& path, const ParticleStore& ps) {
   const std::uint64_t* ids = ps.u64(col::id);
   for (const auto& c : ps.columns()) {
     if (c.type != ColumnType::f64) continue;
-    const auto& v = std::get<std::vector<double>>(c.data);
+    const auto& v = std::get<ColumnVec<double>>(c.data);
     for (std::uint64_t i = 0; i < v.size(); ++i)
       if (!std::isfinite(v[i]))
         throw InputError("particle file '" + path + "': dataset /particles/" + c.name +

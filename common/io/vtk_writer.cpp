@@ -37,7 +37,7 @@ namespace sph {
 namespace {
 
 template <class Arr, class T>
-vtkSmartPointer<vtkDataArray> make_array(const std::string& name, const std::vector<T>& v) {
+vtkSmartPointer<vtkDataArray> make_array(const std::string& name, const ColumnVec<T>& v) {
   auto a = vtkSmartPointer<Arr>::New();
   a->SetName(name.c_str());
   a->SetNumberOfComponents(1);
@@ -49,13 +49,13 @@ vtkSmartPointer<vtkDataArray> make_array(const std::string& name, const std::vec
 vtkSmartPointer<vtkDataArray> column_array(const ParticleStore::Column& c) {
   switch (c.type) {
   case ColumnType::f64:
-    return make_array<vtkDoubleArray>(c.name, std::get<std::vector<double>>(c.data));
+    return make_array<vtkDoubleArray>(c.name, std::get<ColumnVec<double>>(c.data));
   case ColumnType::i32:
-    return make_array<vtkTypeInt32Array>(c.name, std::get<std::vector<std::int32_t>>(c.data));
+    return make_array<vtkTypeInt32Array>(c.name, std::get<ColumnVec<std::int32_t>>(c.data));
   case ColumnType::u64:
-    return make_array<vtkTypeUInt64Array>(c.name, std::get<std::vector<std::uint64_t>>(c.data));
+    return make_array<vtkTypeUInt64Array>(c.name, std::get<ColumnVec<std::uint64_t>>(c.data));
   case ColumnType::u8:
-    return make_array<vtkTypeUInt8Array>(c.name, std::get<std::vector<std::uint8_t>>(c.data));
+    return make_array<vtkTypeUInt8Array>(c.name, std::get<ColumnVec<std::uint8_t>>(c.data));
   }
   return nullptr;
 }

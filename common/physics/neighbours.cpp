@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <omp.h>
 #include <string>
@@ -203,22 +204,18 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
     return it - cell_keys_.begin();
   };
   const std::int64_t ncells = std::int64_t(cell_keys_.size());
-  std::vector<std::uint32_t> count(n, 0);
+  count_.assign(n, 0);
+  begin_.assign(n, nullptr);
   // Each thread lists the particles of whole cells (the 27 neighbour cells are looked up once
-  // per cell) into its own buffer; lists are then placed by particle, so the result does not
-  // depend on which thread did what.
-  struct Piece {
-    std::uint32_t i;
-    std::uint64_t at;
-  };
+  // per cell) into blocks of its own; which thread wrote a list changes nothing in it.
   const int nt = omp_get_max_threads();
-  std::vector<std::vector<std::uint32_t>> buf(nt);
-  std::vector<std::vector<Piece>> pieces(nt);
-#pragma omp parallel
+  if (arenas_.size() < std::size_t(nt)) arenas_.resize(std::size_t(nt));
+  for (Arena& a : arenas_)
+    a.cur = a.used = 0;
+  std::uint64_t pairs = 0;
+#pragma omp parallel reduction(+ : pairs)
   {
-    const int t = omp_get_thread_num();
-    auto& B = buf[t];
-    auto& Pc = pieces[t];
+    Arena& A = arenas_[std::size_t(omp_get_thread_num())];
     // The candidates of a cell (the particles of its 27 neighbour cells, in list order),
     // gathered once per cell into contiguous arrays that every particle of the cell scans.
     std::vector<double> cx, cy, cz, cr;
@@ -258,9 +255,7 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
         if (i >= n_lists) continue;
         const double xi = x[i], yi = y[i], zi = z[i];
         const double ri = radius ? radius[i] : 0.0;
-        const std::uint64_t at = B.size();
-        B.resize(at + nc);
-        std::uint32_t* out = B.data() + at;
+        std::uint32_t* out = A.take(nc, block_); // every candidate is written, the neighbours kept
         std::uint64_t m = 0;
         if (per) {
           for (std::uint64_t s = 0; s < nc; ++s) {
@@ -279,27 +274,42 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
           m = scan<false>(xi, yi, zi, 0.0, c2, i, cx.data(), cy.data(), cz.data(), nullptr,
                           cj.data(), nc, out);
         }
-        B.resize(at + m);
-        count[i] = std::uint32_t(m);
-        Pc.push_back({i, at});
+        A.used += m;
+        begin_[i] = out;
+        count_[i] = std::uint32_t(m);
+        pairs += m;
       }
     }
   }
-  offsets_.assign(n + 1, 0);
-  for (std::uint64_t i = 0; i < n; ++i)
-    offsets_[i + 1] = offsets_[i] + count[i];
-  indices_.resize(offsets_[n]);
-#pragma omp parallel for schedule(static, 1)
-  for (int t = 0; t < nt; ++t)
-    for (const Piece& pc : pieces[t])
-      std::copy(buf[t].begin() + std::ptrdiff_t(pc.at),
-                buf[t].begin() + std::ptrdiff_t(pc.at + count[pc.i]),
-                indices_.begin() + std::ptrdiff_t(offsets_[pc.i]));
+  pairs_ = pairs;
+  // Blocks this build did not reach are given back (lists shrink when bodies retire or leave).
+  for (Arena& a : arenas_)
+    a.blocks.resize(a.blocks.empty() ? 0 : std::min(a.blocks.size(), a.cur + 1));
+}
+
+std::uint32_t* NeighbourGrid::Arena::take(std::size_t n, std::size_t block) {
+  while (cur < blocks.size() && used + n > blocks[cur].size) {
+    if (used == 0 && blocks[cur].size < n) { // a reused block too small for one list
+      blocks[cur].p.reset();
+      blocks[cur].size = 0;
+    }
+    ++cur, used = 0;
+  }
+  if (cur == blocks.size()) {
+    const std::size_t s = std::max(n, block);
+    blocks.push_back({std::make_unique_for_overwrite<std::uint32_t[]>(s), s});
+    used = 0;
+  }
+  return blocks[cur].p.get() + used;
 }
 
 std::uint64_t NeighbourGrid::memory_bytes() const {
-  return offsets_.capacity() * 8 + indices_.capacity() * 4 + cell_keys_.capacity() * 8 +
-         cell_start_.capacity() * 8 + order_.capacity() * 4;
+  std::uint64_t b = begin_.capacity() * 8 + count_.capacity() * 4 + cell_keys_.capacity() * 8 +
+                    cell_start_.capacity() * 8 + order_.capacity() * 4;
+  for (const Arena& a : arenas_)
+    for (const Block& k : a.blocks)
+      b += k.size * 4;
+  return b;
 }
 
 } // namespace sph

@@ -1,9 +1,10 @@
 // Neighbour search: a sparse cell grid (memory grows with the occupied cells, not the
 // bounding box) of cell size >= cutoff, particles sorted by cell for locality, and full
-// neighbour lists in CSR form (no fixed per-particle limit). Periodic axes wrap.
+// neighbour lists (no fixed per-particle limit). Periodic axes wrap.
 #pragma once
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace sph {
@@ -17,6 +18,11 @@ struct PeriodicBox {
 
 class NeighbourGrid {
 public:
+  /// `block_entries`: the size of the blocks the lists are written into (a list longer than a
+  /// block gets a block of its own); small values are for tests.
+  explicit NeighbourGrid(std::size_t block_entries = std::size_t(1) << 18)
+      : block_(block_entries) {}
+
   /// Sort key order for particles: by cell (z, y, x major), ties by `ids`.
   /// Returns the permutation new[i] = old[perm[i]].
   static std::vector<std::uint64_t> cell_order(const double* x, const double* y, const double* z,
@@ -40,18 +46,36 @@ public:
              const std::uint8_t* skip = nullptr, const std::uint64_t* ids = nullptr,
              std::uint64_t n_lists = ~std::uint64_t(0), const double* radius = nullptr);
 
-  std::uint64_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  const std::uint64_t* offsets() const { return offsets_.data(); }
-  const std::uint32_t* indices() const { return indices_.data(); }
-  std::uint64_t pair_count() const { return indices_.size(); }
+  std::uint64_t size() const { return count_.size(); }
+  /// Particle i's list: count(i) indices from list(i) on, in the order documented at build().
+  const std::uint32_t* list(std::uint64_t i) const { return begin_[i]; }
+  std::uint32_t count(std::uint64_t i) const { return count_[i]; }
+  const std::uint32_t* const* lists() const { return begin_.data(); }
+  const std::uint32_t* counts() const { return count_.data(); }
+  std::uint64_t pair_count() const { return pairs_; }
   std::uint64_t occupied_cells() const { return cell_keys_.size(); }
   double cutoff() const { return cutoff_; }
   /// Bytes held by the grid and the lists.
   std::uint64_t memory_bytes() const;
 
 private:
-  std::vector<std::uint64_t> offsets_;
-  std::vector<std::uint32_t> indices_;
+  // The lists live in blocks owned by the thread that wrote them, reused by the next build
+  // (which never reads the old lists), so a rebuild does not hold old and new lists at once and
+  // never copies them; each list is contiguous in one block.
+  struct Block {
+    std::unique_ptr<std::uint32_t[]> p;
+    std::size_t size = 0;
+  };
+  struct Arena {
+    std::vector<Block> blocks;
+    std::size_t cur = 0, used = 0;
+    std::uint32_t* take(std::size_t n, std::size_t block); ///< room for n entries, contiguous
+  };
+  std::size_t block_;
+  std::vector<Arena> arenas_;
+  std::vector<const std::uint32_t*> begin_;
+  std::vector<std::uint32_t> count_;
+  std::uint64_t pairs_ = 0;
   std::vector<std::uint64_t> cell_keys_;  // sorted unique occupied cell keys
   std::vector<std::uint64_t> cell_start_; // start of each cell in `order_` (size cells+1)
   std::vector<std::uint32_t> order_;      // particle indices sorted by cell

@@ -249,12 +249,12 @@ inline void sub_outer(double (*acc)[kLanes], int c0, std::uint32_t l, double V, 
 // buffer is per thread and only grows.
 template <bool PER, bool PAD>
 inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const std::uint32_t* idx,
-                                  std::uint64_t b, std::uint64_t e, const PairIn& qi,
-                                  std::uint32_t dummy, std::vector<std::uint32_t>& jl) {
-  if (jl.size() < e - b + kLanes) jl.resize(e - b + kLanes);
+                                  std::uint32_t cnt, const PairIn& qi, std::uint32_t dummy,
+                                  std::vector<std::uint32_t>& jl) {
+  if (jl.size() < cnt + kLanes) jl.resize(cnt + kLanes);
   std::uint32_t* out = jl.data();
   std::uint32_t n = 0;
-  for (std::uint64_t k = b; k < e; ++k) {
+  for (std::uint32_t k = 0; k < cnt; ++k) {
     const std::uint32_t j = idx[k];
     double dx = qi.x - Q[j].x, dy = qi.y - Q[j].y, dz = qi.z - Q[j].z;
     min_image<PER>(K, dx, dy, dz);
@@ -276,8 +276,8 @@ inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const st
 template <bool STR, int ASM, bool PER, bool IFC, bool XS, bool VH, bool CORR = false>
 std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid& g,
                          const std::vector<MaterialParams>& mats) {
-  const std::uint64_t* off = g.offsets();
-  const std::uint32_t* idx = g.indices();
+  const std::uint32_t* const* lst = g.lists();
+  const std::uint32_t* cnt = g.counts();
   const PairIn* Q = P.q;
   constexpr bool pad = ASM != 2 && !IFC; // the others run scalar (pow, unpacked columns)
   const std::uint32_t dummy = std::uint32_t(P.nt);
@@ -300,7 +300,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
     }
     const PairIn& qi = Q[i];
     const double hi = qi.h, rhoi = qi.rho;
-    const std::uint32_t np = compact_list<PER, pad>(Q, K, idx, off[i], off[i + 1], qi, dummy, jl);
+    const std::uint32_t np = compact_list<PER, pad>(Q, K, lst[i], cnt[i], qi, dummy, jl);
     const std::uint32_t* J = jl.data();
     // Per-lane partial sums, reduced in a fixed order after the loop; lane l takes the list
     // entries l, l + kLanes, ... (with `pad`; else every entry goes to lane 0).
@@ -442,8 +442,8 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
 // Second pass of the compatible energy update: C_i = sum m_j a_j.t_ij, D_i = sum m_j a_old_j.t_ij.
 template <bool STR, int ASM, bool PER, bool IFC>
 void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid& g) {
-  const std::uint64_t* off = g.offsets();
-  const std::uint32_t* idx = g.indices();
+  const std::uint32_t* const* lst = g.lists();
+  const std::uint32_t* cnt = g.counts();
   const PairIn* Q = P.q;
   const AccIn* A = P.qa;
   constexpr bool pad = ASM != 2 && !IFC;
@@ -457,7 +457,7 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
       continue;
     }
     const PairIn& qi = Q[i];
-    const std::uint32_t np = compact_list<PER, pad>(Q, K, idx, off[i], off[i + 1], qi, dummy, jl);
+    const std::uint32_t np = compact_list<PER, pad>(Q, K, lst[i], cnt[i], qi, dummy, jl);
     const std::uint32_t* J = jl.data();
     constexpr std::uint32_t W = pad ? kLanes : 1; // as in force_loop
     const std::uint32_t nk = (np + W - 1) / W * W;
@@ -1050,16 +1050,15 @@ void Solver::force_pass() {
   // or a neighbour in other motion. The rest have exactly zero rates (see docs/solver.md).
   const bool skip = scene_.run.quiet_skipping && initialised_;
   refresh_ghosts(1);
-  const std::uint64_t* off = grid_.offsets();
-  const std::uint32_t* idx = grid_.indices();
   std::uint64_t nact = 0;
 #pragma omp parallel for schedule(static) reduction(+ : nact)
   for (std::uint64_t i = 0; i < P.n; ++i) {
     std::uint8_t a = 1;
     if (skip && !P.disturbed[i]) {
       a = 0;
-      for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
-        const std::uint32_t j = idx[k];
+      const std::uint32_t* L = grid_.list(i);
+      for (std::uint32_t k = 0; k < grid_.count(i); ++k) {
+        const std::uint32_t j = L[k];
         if (P.disturbed[j] || P.vx[j] != P.vx[i] || P.vy[j] != P.vy[i] || P.vz[j] != P.vz[i]) {
           a = 1;
           break;

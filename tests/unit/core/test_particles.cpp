@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <set>
+#include <string>
+
 using namespace sph;
 
 TEST(ParticleStore, IdsAreStableUnderPermuteAndKeep) {
@@ -82,4 +86,32 @@ TEST(ParticleStore, CountsAre64Bit) {
   ParticleStore ps;
   static_assert(sizeof(ps.size()) == 8);
   EXPECT_EQ(ps.next_id(), 0u);
+}
+
+// Large columns start at different offsets within a 4 KiB page, so that element i of many
+// columns does not map to one cache set (column_alloc.hpp); every column stays 64-byte aligned,
+// and growing or copying one keeps its contents.
+TEST(ParticleStore, LargeColumnsStartAtDifferentPageOffsets) {
+  ParticleStore ps;
+  const int nc = 48;
+  for (int c = 0; c < nc; ++c)
+    ps.add("c" + std::to_string(c), ColumnType::f64, kScratch);
+  ps.add("small", ColumnType::u8, kScratch);
+  ps.resize(100'000);
+  std::set<std::uintptr_t> offsets;
+  for (int c = 0; c < nc; ++c) {
+    double* p = ps.f64("c" + std::to_string(c));
+    const auto a = reinterpret_cast<std::uintptr_t>(p);
+    EXPECT_EQ(a % 64, 0u);
+    offsets.insert(a % 4096);
+    p[0] = c, p[99'999] = -c;
+  }
+  EXPECT_EQ(offsets.size(), std::size_t(nc)); // 48 consecutive allocations, 48 offsets
+  ParticleStore copy = ps;
+  ps.resize(200'000);
+  for (int c = 0; c < nc; ++c) {
+    EXPECT_EQ(ps.f64("c" + std::to_string(c))[99'999], -c);
+    EXPECT_EQ(copy.f64("c" + std::to_string(c))[0], c);
+  }
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(ps.u8("small")) % 64, 0u);
 }

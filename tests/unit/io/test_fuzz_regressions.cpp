@@ -75,7 +75,7 @@ TEST(IoFuzzRegressions, ManyColumnsStayCompactAndInOrder) {
   ps.resize(3);
   for (auto& c : ps.columns())
     if (c.type == ColumnType::f64)
-      for (auto& v : std::get<std::vector<double>>(c.data))
+      for (auto& v : std::get<ColumnVec<double>>(c.data))
         v = 1.5;
   const std::string p =
       (fs::temp_directory_path() / ("sph_fuzzreg_" + std::to_string(::getpid()) + "_many.h5"))
@@ -100,8 +100,8 @@ TEST(IoFuzzRegressions, ManyColumnsStayCompactAndInOrder) {
       ASSERT_EQ(r.size(), ps.size()) << "byte " << at;
       for (const auto& c : ps.columns()) {
         if (c.type != ColumnType::f64) continue;
-        EXPECT_EQ(std::get<std::vector<double>>(r.column(c.name).data),
-                  std::get<std::vector<double>>(c.data))
+        EXPECT_EQ(std::get<ColumnVec<double>>(r.column(c.name).data),
+                  std::get<ColumnVec<double>>(c.data))
             << "byte " << at << " changed column " << c.name << " silently";
       }
     } catch (const InputError&) {

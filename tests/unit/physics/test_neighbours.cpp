@@ -31,13 +31,14 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> brute(const Pts& p, double cut
   return s;
 }
 
-void check(const Pts& p, double cut, const PeriodicBox& box = {}) {
-  NeighbourGrid g;
+void check(const Pts& p, double cut, const PeriodicBox& box = {}, NeighbourGrid* grid = nullptr) {
+  NeighbourGrid own;
+  NeighbourGrid& g = grid ? *grid : own;
   g.build(p.x.data(), p.y.data(), p.z.data(), p.x.size(), cut, box);
   std::set<std::pair<std::uint32_t, std::uint32_t>> got;
   for (std::uint32_t i = 0; i < p.x.size(); ++i)
-    for (auto k = g.offsets()[i]; k < g.offsets()[i + 1]; ++k) {
-      bool fresh = got.insert({i, g.indices()[k]}).second;
+    for (std::uint32_t k = 0; k < g.count(i); ++k) {
+      bool fresh = got.insert({i, g.list(i)[k]}).second;
       EXPECT_TRUE(fresh) << "duplicate neighbour";
     }
   EXPECT_EQ(got, brute(p, cut, box));
@@ -80,6 +81,34 @@ TEST(Neighbours, ClusteredAndSparse) {
   // Sparse storage: far fewer cells than particles, never a dense box of (1 m / 1.5 mm)^3.
   EXPECT_LT(grid.occupied_cells(), p.x.size());
   EXPECT_LT(grid.memory_bytes(), 10'000'000u);
+}
+
+// The lists are written into blocks that the next build reuses. With blocks of 64 entries most
+// candidate sets (some 30 to 150 here) need a block of their own, and a block reused by a denser
+// build is too small for its lists: the lists stay right, and rebuilding the same points needs
+// no more memory, fewer points less.
+TEST(Neighbours, ListsInSmallBlocksRebuiltInPlace) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0, 1);
+  Pts sparse, dense;
+  for (int i = 0; i < 1500; ++i) {
+    sparse.x.push_back(u(rng)), sparse.y.push_back(u(rng)), sparse.z.push_back(u(rng));
+    dense.x.push_back(0.5 * u(rng)), dense.y.push_back(0.5 * u(rng)), dense.z.push_back(u(rng));
+  }
+  NeighbourGrid g(64);
+  check(sparse, 0.08, {}, &g);
+  check(dense, 0.08, {}, &g);
+  const std::uint64_t bytes = g.memory_bytes();
+  check(dense, 0.08, {}, &g);
+  EXPECT_EQ(g.memory_bytes(), bytes);
+  Pts few = dense;
+  few.x.resize(300), few.y.resize(300), few.z.resize(300);
+  check(few, 0.08, {}, &g);
+  EXPECT_LT(g.memory_bytes(), bytes / 4);
+  std::uint64_t n = 0;
+  for (std::uint32_t i = 0; i < 300; ++i)
+    n += g.count(i);
+  EXPECT_EQ(g.pair_count(), n);
 }
 
 TEST(Neighbours, PeriodicWraps) {
@@ -151,8 +180,8 @@ TEST(Neighbours, PerParticleRadiiListPairsWithinTheSumOfTheirRadii) {
             ~std::uint64_t(0), r.data());
     std::set<std::pair<std::uint32_t, std::uint32_t>> got;
     for (std::uint32_t i = 0; i < p.x.size(); ++i)
-      for (auto k = g.offsets()[i]; k < g.offsets()[i + 1]; ++k)
-        EXPECT_TRUE(got.insert({i, g.indices()[k]}).second) << "duplicate neighbour";
+      for (std::uint32_t k = 0; k < g.count(i); ++k)
+        EXPECT_TRUE(got.insert({i, g.list(i)[k]}).second) << "duplicate neighbour";
     return got;
   };
   const auto want = brute_r();

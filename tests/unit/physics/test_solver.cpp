@@ -224,12 +224,11 @@ TEST(Solver, ListsOfAFineBodyNextToACoarseOneAreSizedToItsOwnSupport) {
   const double* x = ps.f64(col::x);
   const double* y = ps.f64(col::y);
   const double* z = ps.f64(col::z);
-  const std::uint64_t* off = s.grid().offsets();
   std::uint64_t longest_fine = 0, checked = 0;
   for (std::uint64_t i = 0; i < s.owned_count(); ++i) {
     if (ps.i32(col::body)[i] != 1) continue;
     if (std::hypot(x[i], y[i], z[i] - 0.65e-3) > 0.3e-3) continue; // well inside the sphere
-    longest_fine = std::max(longest_fine, off[i + 1] - off[i]);
+    longest_fine = std::max(longest_fine, std::uint64_t(s.grid().count(i)));
     ++checked;
   }
   ASSERT_GT(checked, 10u);

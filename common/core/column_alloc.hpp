@@ -1,0 +1,56 @@
+// Allocator for particle columns: large arrays start at a different offset within a 4 KiB page
+// (a multiple of 64 bytes that cycles through the page), so that element i of the dozens of
+// columns a per-particle loop streams through does not fall into one cache set. Plain allocation
+// puts every large array at the same page offset (each is a fresh mmap), and a loop over 40 such
+// columns then runs several times slower than the memory allows (docs/performance.md, "Columns").
+#pragma once
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <new>
+#include <vector>
+
+namespace sph {
+
+namespace detail {
+inline constexpr std::size_t kColAlign = 64;
+inline constexpr std::size_t kColPage = 4096;
+inline constexpr std::size_t kColStaggerMin = 64 * 1024; ///< bytes: smaller arrays as they are
+/// The next page offset: 9 cache lines on from the last (9 is prime to the 64 lines of a
+/// page, so 64 allocations in a row start at 64 different offsets).
+inline std::size_t next_column_offset() {
+  static std::atomic<std::size_t> k{0};
+  return (k.fetch_add(1, std::memory_order_relaxed) * 9 % (kColPage / kColAlign)) * kColAlign;
+}
+} // namespace detail
+
+template <class T> struct ColumnAllocator {
+  using value_type = T;
+  ColumnAllocator() = default;
+  template <class U> ColumnAllocator(const ColumnAllocator<U>&) {}
+
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < detail::kColStaggerMin)
+      return static_cast<T*>(::operator new(bytes, std::align_val_t(detail::kColAlign)));
+    // [raw, raw + kColPage + off): room for the offset, the start pointer kept just before.
+    const std::size_t off = detail::kColPage + detail::next_column_offset();
+    char* raw = static_cast<char*>(::operator new(bytes + off, std::align_val_t(detail::kColPage)));
+    char* p = raw + off;
+    reinterpret_cast<char**>(p)[-1] = raw;
+    return reinterpret_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) < detail::kColStaggerMin) {
+      ::operator delete(p, std::align_val_t(detail::kColAlign));
+      return;
+    }
+    ::operator delete(reinterpret_cast<char**>(p)[-1], std::align_val_t(detail::kColPage));
+  }
+  template <class U> bool operator==(const ColumnAllocator<U>&) const { return true; }
+};
+
+/// The storage of one particle column.
+template <class T> using ColumnVec = std::vector<T, ColumnAllocator<T>>;
+
+} // namespace sph
