@@ -982,7 +982,9 @@ bool Solver::needs_rebuild() const {
 }
 
 void Solver::prepare() {
-  Ptrs& P = *p_;
+  // A private copy per thread (firstprivate): stores through the columns cannot change it, so
+  // the column pointers stay in registers (the same in the other per-particle loops).
+  const Ptrs P = *p_;
   const bool str = scene_.physics.strength;
   const bool fail = scene_.physics.failure;
   const bool as = scene_.physics.artificial_stress.has_value();
@@ -993,7 +995,7 @@ void Solver::prepare() {
   // and so everything below is what the first call computed, which the scratch columns hold.
   const bool all = !prepared_;
   prepared_ = true;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) firstprivate(P)
   for (std::uint64_t i = 0; i < P.n; ++i) {
     if (!all && !P.active[i]) continue;
     const MaterialParams& mp = mats_[P.mat[i]];
@@ -1263,13 +1265,13 @@ void Solver::compute_dt() {
 }
 
 void Solver::post_kick2(double dt) {
-  Ptrs& P = *p_;
+  const Ptrs P = *p_;
   const bool str = scene_.physics.strength;
   const bool fail = scene_.physics.failure;
   const bool vh = scene_.physics.variable_h;
   const double hlo = scene_.physics.h_min_factor, hhi = scene_.physics.h_max_factor;
   const double h2 = 0.5 * dt, q4 = 0.25 * dt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) firstprivate(P)
   for (std::uint64_t i = 0; i < P.n; ++i) {
     if (!P.active[i]) continue; // quiet: every rate is zero
     const double ax = P.ax[i], ay = P.ay[i], az = P.az[i];
@@ -1378,15 +1380,15 @@ void Solver::step() {
     }
     initialised_ = true;
   }
-  Ptrs& R = *p_;
   compute_dt();
+  const Ptrs R = *p_;
   double dt = dt_;
   const double h2 = 0.5 * dt, q4 = 0.25 * dt;
   const bool str = scene_.physics.strength;
   const bool vh = scene_.physics.variable_h;
   const bool xs = scene_.physics.xsph.has_value();
   // Kick 1, prediction and drift.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) firstprivate(R)
   for (std::uint64_t i = 0; i < R.n; ++i) {
     const double ax = R.ax[i], ay = R.ay[i], az = R.az[i];
     if (R.disturbed[i] || ax != 0.0 || ay != 0.0 || az != 0.0) {
