@@ -282,6 +282,7 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
     }
   }
   pairs_ = pairs;
+  ++generation_;
   // Blocks this build did not reach are given back (lists shrink when bodies retire or leave).
   for (Arena& a : arenas_)
     a.blocks.resize(a.blocks.empty() ? 0 : std::min(a.blocks.size(), a.cur + 1));

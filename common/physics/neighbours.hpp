@@ -53,6 +53,8 @@ public:
   const std::uint32_t* const* lists() const { return begin_.data(); }
   const std::uint32_t* counts() const { return count_.data(); }
   std::uint64_t pair_count() const { return pairs_; }
+  /// Counts the builds: lists, and anything sized to them, change when it does.
+  std::uint64_t generation() const { return generation_; }
   std::uint64_t occupied_cells() const { return cell_keys_.size(); }
   double cutoff() const { return cutoff_; }
   /// Bytes held by the grid and the lists.
@@ -76,6 +78,7 @@ private:
   std::vector<const std::uint32_t*> begin_;
   std::vector<std::uint32_t> count_;
   std::uint64_t pairs_ = 0;
+  std::uint64_t generation_ = 0;
   std::vector<std::uint64_t> cell_keys_;  // sorted unique occupied cell keys
   std::vector<std::uint64_t> cell_start_; // start of each cell in `order_` (size cells+1)
   std::vector<std::uint32_t> order_;      // particle indices sorted by cell

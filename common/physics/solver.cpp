@@ -19,6 +19,7 @@
 #include "common/physics/kernel.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -242,32 +243,60 @@ inline void sub_outer(double (*acc)[kLanes], int c0, std::uint32_t l, double V, 
       acc[c0 + 3 * a + b][l] -= V * u[a] * g[b];
 }
 
+// With PAD, entries n .. the next multiple of kLanes get the dummy row.
+template <bool PAD> inline void pad_list(std::uint32_t* out, std::uint32_t n, std::uint32_t dummy) {
+  if constexpr (PAD) {
+    for (std::uint32_t k = n; k % kLanes; ++k)
+      out[k] = dummy;
+  } else {
+    (void)out, (void)n, (void)dummy;
+  }
+}
+
 // i's list compacted to the neighbours within the kernel support (the list also holds those in
 // the skin), into `jl`; returns their count. With PAD the list is padded to a multiple of kLanes
 // with the dummy row `dummy` (the packed row after the last: far away, massless, so every term
 // it brings is an exact zero), so the vectorised loop runs without a scalar remainder. The
 // buffer is per thread and only grows.
+// With `mask` (cnt bits), which entries were kept.
 template <bool PER, bool PAD>
 inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const std::uint32_t* idx,
                                   std::uint32_t cnt, const PairIn& qi, std::uint32_t dummy,
-                                  std::vector<std::uint32_t>& jl) {
+                                  std::vector<std::uint32_t>& jl, std::uint64_t* mask) {
   if (jl.size() < cnt + kLanes) jl.resize(cnt + kLanes);
   std::uint32_t* out = jl.data();
   std::uint32_t n = 0;
+  std::uint64_t bits = 0;
   for (std::uint32_t k = 0; k < cnt; ++k) {
     const std::uint32_t j = idx[k];
     double dx = qi.x - Q[j].x, dy = qi.y - Q[j].y, dz = qi.z - Q[j].z;
     min_image<PER>(K, dx, dy, dz);
     const double hij = 0.5 * (qi.h + Q[j].h);
     out[n] = j;
-    n += dx * dx + dy * dy + dz * dz < 4.0 * hij * hij;
+    const bool in = dx * dx + dy * dy + dz * dz < 4.0 * hij * hij;
+    n += in;
+    bits |= std::uint64_t(in) << (k & 63);
+    if ((k & 63) == 63 || k + 1 == cnt) {
+      if (mask) mask[k >> 6] = bits;
+      bits = 0;
+    }
   }
-  if constexpr (PAD) {
-    for (std::uint32_t k = n; k % kLanes; ++k)
-      out[k] = dummy;
-  } else {
-    (void)dummy;
-  }
+  pad_list<PAD>(out, n, dummy);
+  return n;
+}
+
+// The list entries whose bits are set (compact_list's mask), in list order, padded likewise.
+template <bool PAD>
+inline std::uint32_t masked_list(const std::uint32_t* idx, std::uint32_t cnt,
+                                 const std::uint64_t* mask, std::uint32_t dummy,
+                                 std::vector<std::uint32_t>& jl) {
+  if (jl.size() < cnt + kLanes) jl.resize(cnt + kLanes);
+  std::uint32_t* out = jl.data();
+  std::uint32_t n = 0;
+  for (std::uint32_t w = 0; w * 64 < cnt; ++w)
+    for (std::uint64_t b = mask[w]; b; b &= b - 1)
+      out[n++] = idx[w * 64 + std::uint32_t(std::countr_zero(b))];
+  pad_list<PAD>(out, n, dummy);
   return n;
 }
 
@@ -300,7 +329,8 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
     }
     const PairIn& qi = Q[i];
     const double hi = qi.h, rhoi = qi.rho;
-    const std::uint32_t np = compact_list<PER, pad>(Q, K, lst[i], cnt[i], qi, dummy, jl);
+    const std::uint32_t np = compact_list<PER, pad>(Q, K, lst[i], cnt[i], qi, dummy, jl,
+                                                    P.smask ? P.smask + P.smask_off[i] : nullptr);
     const std::uint32_t* J = jl.data();
     // Per-lane partial sums, reduced in a fixed order after the loop; lane l takes the list
     // entries l, l + kLanes, ... (with `pad`; else every entry goes to lane 0).
@@ -457,7 +487,7 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
       continue;
     }
     const PairIn& qi = Q[i];
-    const std::uint32_t np = compact_list<PER, pad>(Q, K, lst[i], cnt[i], qi, dummy, jl);
+    const std::uint32_t np = masked_list<pad>(lst[i], cnt[i], P.smask + P.smask_off[i], dummy, jl);
     const std::uint32_t* J = jl.data();
     constexpr std::uint32_t W = pad ? kLanes : 1; // as in force_loop
     const std::uint32_t nk = (np + W - 1) / W * W;
@@ -1099,6 +1129,25 @@ void Solver::force_pass() {
     std::memcpy(P.aoz, P.az, P.n * sizeof(double));
   }
   pack_pair_inputs();
+  if (compatible_) { // room for the kernel-support bits of every list (one word per 64 entries)
+    if (smask_gen_ != grid_.generation()) {
+      smask_gen_ = grid_.generation();
+      smask_off_.resize(P.n + 1);
+      std::uint64_t w = 0;
+      for (std::uint64_t i = 0; i < P.n; ++i) {
+        smask_off_[i] = std::uint32_t(w);
+        w += (grid_.count(i) + 63) / 64;
+      }
+      if (w > std::numeric_limits<std::uint32_t>::max())
+        throw RuntimeFailure("neighbour lists too long for the support masks");
+      smask_off_[P.n] = std::uint32_t(w);
+      smask_.resize(w);
+    }
+    P.smask = smask_.data();
+    P.smask_off = smask_off_.data();
+  } else {
+    P.smask = nullptr;
+  }
   pair_evals_ += ftab[fx | general << 7](P, K, grid_, mats_);
   if (initialised_ && scene_.run.any_wall_friction()) wall_friction(dt_);
   if (compatible_) {

@@ -189,6 +189,9 @@ private:
   std::vector<PairIn> pk_; ///< packed pair-loop inputs (solver_ptrs.hpp), rebuilt each pass
   std::vector<AccIn> pka_; ///< packed accelerations for the compatible energy pass
   std::vector<AsIn> pks_;  ///< packed artificial stress (with it on)
+  std::vector<std::uint64_t> smask_;            ///< kernel-support bits of the list entries (Ptrs)
+  std::vector<std::uint32_t> smask_off_;        ///< each particle's first word in smask_
+  std::uint64_t smask_gen_ = ~std::uint64_t(0); ///< the list build smask_off_ was made for
   void pack_pair_inputs();
   void pack_accelerations();
 

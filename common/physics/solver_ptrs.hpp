@@ -46,6 +46,11 @@ struct Solver::Ptrs {
   const PairIn* q = nullptr; ///< packed pair inputs, nt rows (set by force_pass)
   const AccIn* qa = nullptr; ///< packed accelerations, nt rows (compatible energy only)
   const AsIn* qs = nullptr;  ///< packed artificial stress, nt + 1 rows (set by force_pass)
+  /// Which list entries the force loop found within the kernel support: bit k of particle i's
+  /// words (from smask_off[i] on) for entry k of its list, so that the energy loop of the same
+  /// pass takes the same neighbours without testing them again (compatible energy only).
+  std::uint64_t* smask = nullptr;
+  const std::uint32_t* smask_off = nullptr;
 };
 
 } // namespace sph

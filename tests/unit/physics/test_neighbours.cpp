@@ -2,6 +2,7 @@
 #include "common/physics/neighbours.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -99,8 +100,15 @@ TEST(Neighbours, ListsInSmallBlocksRebuiltInPlace) {
   check(sparse, 0.08, {}, &g);
   check(dense, 0.08, {}, &g);
   const std::uint64_t bytes = g.memory_bytes();
+  // On one thread (with more, which thread lists which cells varies between builds, and so how
+  // the blocks are shared out) the same points need the same blocks again.
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
   check(dense, 0.08, {}, &g);
-  EXPECT_EQ(g.memory_bytes(), bytes);
+  const std::uint64_t one = g.memory_bytes();
+  check(dense, 0.08, {}, &g);
+  EXPECT_EQ(g.memory_bytes(), one);
+  omp_set_num_threads(threads);
   Pts few = dense;
   few.x.resize(300), few.y.resize(300), few.z.resize(300);
   check(few, 0.08, {}, &g);
