@@ -1,4 +1,5 @@
 // Google Benchmark of the per-pair and per-particle physics kernels the pair loops call.
+#include "common/core/column_alloc.hpp"
 #include "common/materials/material.hpp"
 #include "common/physics/artificial_stress.hpp"
 #include "common/physics/eos.hpp"
@@ -88,5 +89,33 @@ static void BM_ArtificialStress(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * 256);
 }
 BENCHMARK(BM_ArtificialStress);
+
+// A kick-like loop over 48 columns of 1e6 doubles (24 read, 24 updated), the columns allocated
+// plainly (Arg 0: every one at the same page offset) or by ColumnAllocator (Arg 1: staggered).
+template <class V> static void column_streams(benchmark::State& st) {
+  const std::size_t n = 1'000'000, nc = 48;
+  std::vector<V> c(nc, V(n, 1.0));
+  std::vector<double*> p(nc);
+  for (std::size_t k = 0; k < nc; ++k)
+    p[k] = c[k].data();
+  for (auto _ : st) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double s = 0;
+      for (std::size_t k = 0; k < nc / 2; ++k)
+        s += p[k][i];
+      for (std::size_t k = nc / 2; k < nc; ++k)
+        p[k][i] = 0.5 * p[k][i] + 1e-3 * s;
+    }
+    benchmark::DoNotOptimize(p[nc - 1][n - 1]);
+  }
+  st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(n));
+}
+static void BM_ColumnStreams(benchmark::State& st) {
+  if (st.range(0) == 0)
+    column_streams<std::vector<double>>(st);
+  else
+    column_streams<sph::ColumnVec<double>>(st);
+}
+BENCHMARK(BM_ColumnStreams)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
