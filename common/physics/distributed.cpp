@@ -326,7 +326,7 @@ void Solver::refresh_ghosts(int round) {
   } else if (round == 2) { // the equation of state's and the stress's pair-term fields
     d(P.cs), d(P.Pr);
     for (int c = 0; c < 6; ++c)
-      d(P.Sr[c]), d(P.R[c]);
+      d(P.Sp[c]), d(P.R[c]);
     d(P.wdp);
   } else { // accelerations, new and old, for the compatible energy sums
     for (double* p : {P.ax, P.ay, P.az, P.aox, P.aoy, P.aoz})

@@ -34,7 +34,6 @@ namespace {
 const char* kS[6] = {col::sxx, col::syy, col::szz, col::sxy, col::sxz, col::syz};
 const char* kdS[6] = {"dsxx", "dsyy", "dszz", "dsxy", "dsxz", "dsyz"};
 const char* kSp[6] = {"spxx", "spyy", "spzz", "spxy", "spxz", "spyz"};
-const char* kSr[6] = {"srxx", "sryy", "srzz", "srxy", "srxz", "sryz"};
 const char* kR[6] = {"arxx", "aryy", "arzz", "arxy", "arxz", "aryz"};
 
 // Sums in fixed chunks so the result does not depend on the thread count.
@@ -771,8 +770,6 @@ void Solver::setup_columns() {
       f64(kdS[c], kCheckpoint, "Pa/s");
     for (int c = 0; c < 6; ++c)
       f64(kSp[c], kScratch, "Pa");
-    for (int c = 0; c < 6; ++c)
-      f64(kSr[c], kScratch, "Pa m^6/kg^2");
     f64("edot", kCheckpoint, "1/s");
     f64("cl", kCheckpoint, "m/s");
   }
@@ -839,7 +836,6 @@ void Solver::bind() {
       P.S[c] = ps_.f64(kS[c]);
       P.dS[c] = ps_.f64(kdS[c]);
       P.Sp[c] = ps_.f64(kSp[c]);
-      P.Sr[c] = ps_.f64(kSr[c]);
     }
     P.eps_p = ps_.f64(col::eps_p);
     P.edot = ps_.f64("edot");
@@ -1055,8 +1051,6 @@ void Solver::prepare() {
       if (fail && P.failed[i])
         for (int c = 0; c < 6; ++c)
           P.Sp[c][i] = 0.0;
-      for (int c = 0; c < 6; ++c)
-        P.Sr[c][i] = P.Sp[c][i] * ir2;
     }
     if (as) {
       SymTensor3 S;
@@ -1169,7 +1163,7 @@ void Solver::pack_pair_inputs() {
   q[n].x = q[n].y = q[n].z = 1e30;
   q[n].h = 1.0;
   q[n].rho = 1.0;
-  const bool str = P.Sr[0] != nullptr;
+  const bool str = P.Sp[0] != nullptr;
 #pragma omp parallel for schedule(static)
   for (std::uint64_t i = 0; i < n; ++i) {
     PairIn& r = q[i];
@@ -1177,9 +1171,11 @@ void Solver::pack_pair_inputs() {
     r.vx = P.vpx[i], r.vy = P.vpy[i], r.vz = P.vpz[i], r.m = P.m[i];
     r.rho = P.rhop[i], r.cs = P.cs[i];
     const double pr = P.Pr[i];
-    if (str) {
-      r.s[0] = P.Sr[0][i] - pr, r.s[1] = P.Sr[1][i] - pr, r.s[2] = P.Sr[2][i] - pr;
-      r.s[3] = P.Sr[3][i], r.s[4] = P.Sr[4][i], r.s[5] = P.Sr[5][i];
+    if (str) { // S/rho^2 as prepare() forms p/rho^2 (the same operations, so the same bits)
+      const double ir2 = 1.0 / (P.rhop[i] * P.rhop[i]);
+      r.s[0] = P.Sp[0][i] * ir2 - pr, r.s[1] = P.Sp[1][i] * ir2 - pr;
+      r.s[2] = P.Sp[2][i] * ir2 - pr;
+      r.s[3] = P.Sp[3][i] * ir2, r.s[4] = P.Sp[4][i] * ir2, r.s[5] = P.Sp[5][i] * ir2;
     } else {
       r.s[0] = r.s[1] = r.s[2] = -pr;
       r.s[3] = r.s[4] = r.s[5] = 0.0;

@@ -32,7 +32,7 @@ struct Solver::Ptrs {
   const std::uint64_t* id = nullptr;
   double *x, *y, *z, *vx, *vy, *vz, *m, *rho, *e, *h, *p, *cs, *T, *sp;
   std::int32_t *body, *mat;
-  double *S[6] = {}, *dS[6] = {}, *Sp[6] = {}, *Sr[6] = {}, *R[6] = {};
+  double *S[6] = {}, *dS[6] = {}, *Sp[6] = {}, *R[6] = {};
 
   double *eps_p = nullptr, *edot = nullptr, *dmg = nullptr, *cl = nullptr;
   std::uint8_t* failed = nullptr;

@@ -175,7 +175,7 @@ void Solver::refresh_mirrors(int round) {
       P.disturbed[n0 + g] = P.disturbed[src[g]];
   } else if (round == 2) {
     copy(P.cs), copy(P.Pr), copy(P.wdp);
-    tensor(P.Sr);
+    tensor(P.Sp);
     tensor(P.R);
   } else {
     double* acc[3] = {P.ax, P.ay, P.az};

@@ -222,8 +222,9 @@ TEST(SolidSwitches, OnlyWhatTheSceneAsksForIsStored) {
     for (const char* c : S)
       EXPECT_EQ(q.has(c), str) << c << " mode " << mode;
     EXPECT_EQ(q.has(col::eps_p), str);
-    for (const char* c : {"dsxx", "spxx", "srxx", "edot", "cl"})
+    for (const char* c : {"dsxx", "spxx", "edot", "cl"})
       EXPECT_EQ(q.has(c), str) << c;
+    EXPECT_FALSE(q.has("srxx")); // S/rho^2 is formed while packing the pair rows, not stored
     EXPECT_EQ(q.has(col::damage), fail);
     EXPECT_EQ(q.has(col::failed), fail);
     EXPECT_FALSE(q.has("arxx")); // artificial stress not asked for
