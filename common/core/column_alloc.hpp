@@ -2,7 +2,8 @@
 // (a multiple of 64 bytes that cycles through the page), so that element i of the dozens of
 // columns a per-particle loop streams through does not fall into one cache set. Plain allocation
 // puts every large array at the same page offset (each is a fresh mmap), and a loop over 40 such
-// columns then runs several times slower than the memory allows (docs/performance.md, "Columns").
+// columns then runs several times slower than the memory allows (docs/solver.md, "Memory layout
+// of the columns"; the measurements in docs/performance.md, section 2026-12-17).
 #pragma once
 #include <atomic>
 #include <cstddef>

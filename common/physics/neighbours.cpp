@@ -255,8 +255,7 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
   if (arenas_.size() < std::size_t(nt)) arenas_.resize(std::size_t(nt));
   for (Arena& a : arenas_)
     a.cur = a.used = 0;
-  std::uint64_t pairs = 0;
-#pragma omp parallel reduction(+ : pairs)
+#pragma omp parallel
   {
     Arena& A = arenas_[std::size_t(omp_get_thread_num())];
     // The candidates of a cell (the particles of its 27 neighbour cells, in list order),
@@ -320,15 +319,13 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
         A.used += m;
         begin_[i] = out;
         count_[i] = std::uint32_t(m);
-        pairs += m;
       }
     }
   }
-  pairs_ = pairs;
   ++generation_;
   // Blocks this build did not reach are given back (lists shrink when bodies retire or leave).
   for (Arena& a : arenas_)
-    a.blocks.resize(a.blocks.empty() ? 0 : std::min(a.blocks.size(), a.cur + 1));
+    a.blocks.resize(std::min(a.blocks.size(), a.cur + 1));
 }
 
 std::uint32_t* NeighbourGrid::Arena::take(std::size_t n, std::size_t block) {

@@ -52,7 +52,6 @@ public:
   std::uint32_t count(std::uint64_t i) const { return count_[i]; }
   const std::uint32_t* const* lists() const { return begin_.data(); }
   const std::uint32_t* counts() const { return count_.data(); }
-  std::uint64_t pair_count() const { return pairs_; }
   /// Counts the builds: lists, and anything sized to them, change when it does.
   std::uint64_t generation() const { return generation_; }
   std::uint64_t occupied_cells() const { return cell_keys_.size(); }
@@ -77,7 +76,6 @@ private:
   std::vector<Arena> arenas_;
   std::vector<const std::uint32_t*> begin_;
   std::vector<std::uint32_t> count_;
-  std::uint64_t pairs_ = 0;
   std::uint64_t generation_ = 0;
   std::vector<std::uint64_t> cell_keys_;  // sorted unique occupied cell keys
   std::vector<std::uint64_t> cell_start_; // start of each cell in `order_` (size cells+1)

@@ -242,6 +242,12 @@ inline void sub_outer(double (*acc)[kLanes], int c0, std::uint32_t l, double V, 
       acc[c0 + 3 * a + b][l] -= V * u[a] * g[b];
 }
 
+// The per-thread buffer of a compacted list of up to cnt entries and its padding (only grows).
+inline std::uint32_t* list_buffer(std::vector<std::uint32_t>& jl, std::uint32_t cnt) {
+  if (jl.size() < cnt + kLanes) jl.resize(cnt + kLanes);
+  return jl.data();
+}
+
 // With PAD, entries n .. the next multiple of kLanes get the dummy row.
 template <bool PAD> inline void pad_list(std::uint32_t* out, std::uint32_t n, std::uint32_t dummy) {
   if constexpr (PAD) {
@@ -262,8 +268,7 @@ template <bool PER, bool PAD>
 inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const std::uint32_t* idx,
                                   std::uint32_t cnt, const PairIn& qi, std::uint32_t dummy,
                                   std::vector<std::uint32_t>& jl, std::uint64_t* mask) {
-  if (jl.size() < cnt + kLanes) jl.resize(cnt + kLanes);
-  std::uint32_t* out = jl.data();
+  std::uint32_t* out = list_buffer(jl, cnt);
   std::uint32_t n = 0;
   std::uint64_t bits = 0;
   for (std::uint32_t k = 0; k < cnt; ++k) {
@@ -289,8 +294,7 @@ template <bool PAD>
 inline std::uint32_t masked_list(const std::uint32_t* idx, std::uint32_t cnt,
                                  const std::uint64_t* mask, std::uint32_t dummy,
                                  std::vector<std::uint32_t>& jl) {
-  if (jl.size() < cnt + kLanes) jl.resize(cnt + kLanes);
-  std::uint32_t* out = jl.data();
+  std::uint32_t* out = list_buffer(jl, cnt);
   std::uint32_t n = 0;
   for (std::uint32_t w = 0; w * 64 < cnt; ++w)
     for (std::uint64_t b = mask[w]; b; b &= b - 1)
@@ -1083,7 +1087,8 @@ void Solver::force_pass() {
     if (skip && !P.disturbed[i]) {
       a = 0;
       const std::uint32_t* L = grid_.list(i);
-      for (std::uint32_t k = 0; k < grid_.count(i); ++k) {
+      const std::uint32_t nl = grid_.count(i);
+      for (std::uint32_t k = 0; k < nl; ++k) {
         const std::uint32_t j = L[k];
         if (P.disturbed[j] || P.vx[j] != P.vx[i] || P.vy[j] != P.vy[i] || P.vz[j] != P.vz[i]) {
           a = 1;

@@ -113,10 +113,6 @@ TEST(Neighbours, ListsInSmallBlocksRebuiltInPlace) {
   few.x.resize(300), few.y.resize(300), few.z.resize(300);
   check(few, 0.08, {}, &g);
   EXPECT_LT(g.memory_bytes(), bytes / 4);
-  std::uint64_t n = 0;
-  for (std::uint32_t i = 0; i < 300; ++i)
-    n += g.count(i);
-  EXPECT_EQ(g.pair_count(), n);
 }
 
 TEST(Neighbours, PeriodicWraps) {
