@@ -2,6 +2,7 @@
 
 #include "common/core/error.hpp"
 
+#include "common/core/compress4.hpp"
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -11,7 +12,7 @@
 #include <numeric>
 #include <omp.h>
 #include <string>
-#if (defined(__AVX512F__) && defined(__AVX512VL__)) || defined(__AVX2__)
+#if defined(__AVX512F__) && defined(__AVX512VL__)
 #include <immintrin.h>
 #endif
 
@@ -109,25 +110,8 @@ std::uint64_t scan(double xi, double yi, double zi, double ri, double c2, std::u
     m += std::uint64_t(std::popcount(unsigned(k)));
   }
 #elif defined(__AVX2__)
-  // Four candidates at a time (AVX2 has no compress-store: the kept indices are moved to the
-  // front by a byte shuffle picked by the 4-bit mask, then all four lanes are stored; the
-  // lanes past the kept ones are overwritten later or lie past the list's end).
-  static const auto lut = [] {
-    std::array<std::array<std::uint8_t, 16>, 16> t{};
-    for (unsigned k = 0; k < 16; ++k) {
-      unsigned o = 0;
-      for (unsigned l = 0; l < 4; ++l)
-        if (k >> l & 1) {
-          for (unsigned b = 0; b < 4; ++b)
-            t[k][4 * o + b] = std::uint8_t(4 * l + b);
-          ++o;
-        }
-      for (; o < 4; ++o)
-        for (unsigned b = 0; b < 4; ++b)
-          t[k][4 * o + b] = 0x80;
-    }
-    return t;
-  }();
+  // Four candidates at a time, the kept indices compressed by a byte shuffle (compress4.hpp).
+  const auto& lut = compress4_table();
   const __m256d vx = _mm256_set1_pd(xi), vy = _mm256_set1_pd(yi), vz = _mm256_set1_pd(zi);
   const __m256d vr = _mm256_set1_pd(ri), vc2 = _mm256_set1_pd(c2);
   const __m128i vi = _mm_set1_epi32(int(i));
@@ -146,9 +130,7 @@ std::uint64_t scan(double xi, double yi, double zi, double ri, double c2, std::u
     const unsigned near = unsigned(_mm256_movemask_pd(_mm256_cmp_pd(r2, lim, _CMP_LT_OQ)));
     const unsigned self = unsigned(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(j4, vi))));
     const unsigned k = near & ~self;
-    const __m128i sh = _mm_loadu_si128(reinterpret_cast<const __m128i*>(lut[k].data()));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + m), _mm_shuffle_epi8(j4, sh));
-    m += std::uint64_t(std::popcount(k));
+    m += compress4_store(lut, out + m, j4, k);
   }
 #endif
   for (; s < nc; ++s) {

@@ -13,6 +13,7 @@
 #include "common/physics/solver_ptrs.hpp"
 
 #include "common/core/columns.hpp"
+#include "common/core/compress4.hpp"
 #include "common/core/error.hpp"
 #include "common/core/proximity.hpp"
 #include "common/physics/artificial_stress.hpp"
@@ -269,9 +270,41 @@ inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const st
                                   std::uint32_t cnt, const PairIn& qi, std::uint32_t dummy,
                                   std::vector<std::uint32_t>& jl, std::uint64_t* mask) {
   std::uint32_t* out = list_buffer(jl, cnt);
-  std::uint32_t n = 0;
+  std::uint32_t n = 0, k = 0;
   std::uint64_t bits = 0;
-  for (std::uint32_t k = 0; k < cnt; ++k) {
+#if defined(__AVX2__)
+  if constexpr (!PER) {
+    // Four entries at a time: the first 32 bytes of each row (x, y, z, h) transposed into
+    // vectors, then the same operations in the same order as the scalar loop below (so the
+    // same lists and bits), the kept indices compressed (compress4.hpp).
+    const auto& lut = compress4_table();
+    const __m256d vx = _mm256_set1_pd(qi.x), vy = _mm256_set1_pd(qi.y), vz = _mm256_set1_pd(qi.z);
+    const __m256d vh = _mm256_set1_pd(qi.h), half = _mm256_set1_pd(0.5), four = _mm256_set1_pd(4.0);
+    for (; k + 4 <= cnt; k += 4) {
+      const __m256d r0 = _mm256_load_pd(&Q[idx[k]].x), r1 = _mm256_load_pd(&Q[idx[k + 1]].x);
+      const __m256d r2 = _mm256_load_pd(&Q[idx[k + 2]].x), r3 = _mm256_load_pd(&Q[idx[k + 3]].x);
+      const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+      const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+      const __m256d dx = _mm256_sub_pd(vx, _mm256_permute2f128_pd(t0, t2, 0x20));
+      const __m256d dy = _mm256_sub_pd(vy, _mm256_permute2f128_pd(t1, t3, 0x20));
+      const __m256d dz = _mm256_sub_pd(vz, _mm256_permute2f128_pd(t0, t2, 0x31));
+      const __m256d hij =
+          _mm256_mul_pd(half, _mm256_add_pd(vh, _mm256_permute2f128_pd(t1, t3, 0x31)));
+      const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                       _mm256_mul_pd(dz, dz));
+      const __m256d lim = _mm256_mul_pd(_mm256_mul_pd(four, hij), hij);
+      const unsigned in = unsigned(_mm256_movemask_pd(_mm256_cmp_pd(d2, lim, _CMP_LT_OQ)));
+      n += compress4_store(lut, out + n, _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx + k)),
+                           in);
+      bits |= std::uint64_t(in) << (k & 63);
+      if ((k & 63) == 60) {
+        if (mask) mask[k >> 6] = bits;
+        bits = 0;
+      }
+    }
+  }
+#endif
+  for (; k < cnt; ++k) {
     const std::uint32_t j = idx[k];
     double dx = qi.x - Q[j].x, dy = qi.y - Q[j].y, dz = qi.z - Q[j].z;
     min_image<PER>(K, dx, dy, dz);
@@ -280,11 +313,12 @@ inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const st
     const bool in = dx * dx + dy * dy + dz * dz < 4.0 * hij * hij;
     n += in;
     bits |= std::uint64_t(in) << (k & 63);
-    if ((k & 63) == 63 || k + 1 == cnt) {
+    if ((k & 63) == 63) {
       if (mask) mask[k >> 6] = bits;
       bits = 0;
     }
   }
+  if (mask && (cnt & 63)) mask[cnt >> 6] = bits; // the last, partial word
   pad_list<PAD>(out, n, dummy);
   return n;
 }
@@ -367,7 +401,19 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
       kMU,
       kNACC
     };
-    alignas(64) double acc[kNACC][kLanes] = {};
+    // Only the sums this instantiation uses are zeroed (the others are neither written nor read).
+    constexpr auto used = [](int c) {
+      if (c <= kL22) return STR;
+      if (c <= kM22) return CORR;
+      if (c == kDV) return !STR;
+      if (c >= kXX && c <= kXZ) return XS;
+      return true;
+    };
+    alignas(64) double acc[kNACC][kLanes];
+    for (int c = 0; c < kNACC; ++c)
+      if (used(c))
+        for (std::uint32_t l = 0; l < kLanes; ++l)
+          acc[c][l] = 0.0;
     constexpr std::uint32_t W = pad ? kLanes : 1; // lanes: entries of the list per block
     const std::uint32_t nk = (np + W - 1) / W * W;
     for (std::uint32_t b = 0; b < nk; b += W) {
