@@ -37,6 +37,19 @@ echo "== (a) 24,676-particle impact to 10 us (h = 1.005 dx, MG + Johnson-Cook) =
 run_case "(a) 2 threads" "$HERE/impact.toml" --threads 2
 run_case "(a) 1 thread" "$HERE/impact.toml" --threads 1
 run_case "(a) 2 threads, standard energy" "$HERE/impact.toml" --threads 2 --set run.energy_update=standard
+# The reference of the speed target, side by side: LAMMPS SMD ULSPH on the same problem, 2 MPI
+# ranks (bench/lammps: Tait EOS and ideal plasticity, its own time step), when a LAMMPS with the
+# MACHDYN package is found ($LMP, else /opt/lammps-smd/bin/lmp; bench/lammps/build.sh builds one).
+LMP=${LMP:-/opt/lammps-smd/bin/lmp}
+if [[ -x $LMP ]] && "$LMP" -h 2>/dev/null | grep -q MACHDYN; then
+  for np in 2 1; do
+    (cd "$HERE/lammps" && mpirun --allow-run-as-root -np $np "$LMP" -in impact.in -log none) > "$T/lmp" 2>&1
+    grep "Loop time" "$T/lmp" | awk -v np=$np '{ printf "%-34s %9d particles %6d steps %8.1f s  %9.3g particle-steps/s\n",
+      "(a) LAMMPS SMD ULSPH, " np " rank" (np > 1 ? "s" : ""), $(NF-1), $(NF-4), $4, $(NF-1) * $(NF-4) / $4 }'
+  done
+else
+  echo "(a) LAMMPS SMD: no lmp with MACHDYN at $LMP (bench/lammps/build.sh builds one); skipped"
+fi
 # The same impact as a quarter (symmetry planes x = 0, y = 0): the rate is that of the simulated
 # quarter; the whole problem is 4x the particles in the same wall time.
 run_case "(a) 2 threads, quarter (planes x, y)" "$HERE/impact.toml" --threads 2 --set 'run.symmetry=["x","y"]'
