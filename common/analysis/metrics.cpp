@@ -47,10 +47,8 @@ Json vec(const Vec3& v) {
   return Json::numbers({v[0], v[1], v[2]});
 }
 
-const std::set<std::string>& known_kinds() {
-  static const std::set<std::string> k = {"hole_diameter",     "crater_depth", "perforation",
-                                          "debris_cloud",      "balance",      "rod_length",
-                                          "footprint_diameter"};
+const std::set<std::string>& known_kinds() { // sorted, for the message
+  static const std::set<std::string> k(metric_kinds().begin(), metric_kinds().end());
   return k;
 }
 

@@ -146,9 +146,16 @@ struct RunSpec {
   bool operator==(const RunSpec&) const = default;
 };
 
+/// The metric kinds [[post.metric]] may name: the scene parser's and sphpost's one list.
+inline const std::vector<std::string>& metric_kinds() {
+  static const std::vector<std::string> k = {"hole_diameter",     "crater_depth", "perforation",
+                                             "debris_cloud",      "balance",      "rod_length",
+                                             "footprint_diameter"};
+  return k;
+}
+
 struct MetricSpec {
-  std::string kind; ///< hole_diameter | crater_depth | perforation | debris_cloud | balance |
-                    ///< rod_length | footprint_diameter
+  std::string kind; ///< one of metric_kinds()
   std::string body;
   std::optional<double> experiment;    ///< SI value
   std::optional<bool> experiment_bool; ///< for perforation

@@ -73,8 +73,6 @@ const Keys kAxes = {"x", "y", "z"};
 const Keys kIntegrators = {"leapfrog"};
 const Keys kPostKeys = {"metric", "snapshot"};
 const Keys kMetricKeys = {"kind", "body", "experiment", "normal", "impact_point"};
-const Keys kMetricKinds = {"hole_diameter", "crater_depth", "perforation",       "debris_cloud",
-                           "balance",       "rod_length",   "footprint_diameter"};
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -752,7 +750,7 @@ private:
       Tab m{a->get(i)->as_table(), "post.metric[" + std::to_string(i) + "]"};
       m.allow(kMetricKeys);
       MetricSpec ms;
-      ms.kind = read_choice(m.need("kind"), m.key("kind"), kMetricKinds);
+      ms.kind = read_choice(m.need("kind"), m.key("kind"), metric_kinds());
       if (const toml::node* bn = m.get("body")) {
         ms.body = read_string(*bn, m.key("body"));
         if (sc_.body_index(ms.body) < 0)
