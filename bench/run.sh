@@ -41,7 +41,7 @@ run_case "(a) 2 threads, standard energy" "$HERE/impact.toml" --threads 2 --set 
 # ranks (bench/lammps: Tait EOS and ideal plasticity, its own time step), when a LAMMPS with the
 # MACHDYN package is found ($LMP, else /opt/lammps-smd/bin/lmp; bench/lammps/build.sh builds one).
 LMP=${LMP:-/opt/lammps-smd/bin/lmp}
-if [[ -x $LMP ]] && "$LMP" -h 2>/dev/null | grep -q MACHDYN; then
+if [[ -x $LMP && $("$LMP" -h 2>/dev/null) == *MACHDYN* ]]; then
   for np in 2 1; do
     (cd "$HERE/lammps" && mpirun --allow-run-as-root -np $np "$LMP" -in impact.in -log none) > "$T/lmp" 2>&1
     grep "Loop time" "$T/lmp" | awk -v np=$np '{ printf "%-34s %9d particles %6d steps %8.1f s  %9.3g particle-steps/s\n",

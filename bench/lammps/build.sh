@@ -26,4 +26,9 @@ cmake "$SRCDIR/cmake" -D CMAKE_INSTALL_PREFIX="$PREFIX" -D PKG_MACHDYN=yes -D DO
   -D BUILD_MPI=yes -D BUILD_OMP=no -D CMAKE_BUILD_TYPE=Release -D CMAKE_CXX_FLAGS="-O3 -march=native"
 make -j"$(nproc)"
 make install
-"$PREFIX/bin/lmp" -h | grep -q MACHDYN && echo "built $PREFIX/bin/lmp with MACHDYN"
+if [[ $("$PREFIX/bin/lmp" -h) == *MACHDYN* ]]; then
+  echo "built $PREFIX/bin/lmp with MACHDYN"
+else
+  echo "$PREFIX/bin/lmp lacks MACHDYN" >&2
+  exit 1
+fi
