@@ -29,13 +29,16 @@ run_case() { # label scene sets...
     }
     gsub(/[()]/, "", steps);
     printf "%-34s %9d particles %6d steps %8.1f s  %9.3g particle-steps/s  %9.3g pairs/s  %6.0f B/particle (peak RSS);  stepping only %7.1f s %9.3g particle-steps/s\n",
-      label, n, steps, wall, ps, pairs / wall, mem * 1024 / n, st, sps }'
+      label, n, steps, wall, ps, pairs / wall, mem * 1024 / n, st, sps
+    printf "%s %s\n", st, sps > last }' last="$T/last"
   rm -rf "$T/run"
 }
 
 echo "== (a) 24,676-particle impact to 10 us (h = 1.005 dx, MG + Johnson-Cook) =="
 run_case "(a) 2 threads" "$HERE/impact.toml" --threads 2
+cp "$T/last" "$T/ours2"
 run_case "(a) 1 thread" "$HERE/impact.toml" --threads 1
+cp "$T/last" "$T/ours1"
 run_case "(a) 2 threads, standard energy" "$HERE/impact.toml" --threads 2 --set run.energy_update=standard
 # The reference of the speed target, side by side: LAMMPS SMD ULSPH on the same problem, 2 MPI
 # ranks (bench/lammps: Tait EOS and ideal plasticity, its own time step), when a LAMMPS with the
@@ -44,8 +47,13 @@ LMP=${LMP:-/opt/lammps-smd/bin/lmp}
 if [[ -x $LMP && $("$LMP" -h 2>/dev/null) == *MACHDYN* ]]; then
   for np in 2 1; do
     (cd "$HERE/lammps" && mpirun --allow-run-as-root -np $np "$LMP" -in impact.in -log none) > "$T/lmp" 2>&1
-    grep "Loop time" "$T/lmp" | awk -v np=$np '{ printf "%-34s %9d particles %6d steps %8.1f s  %9.3g particle-steps/s\n",
-      "(a) LAMMPS SMD ULSPH, " np " rank" (np > 1 ? "s" : ""), $(NF-1), $(NF-4), $4, $(NF-1) * $(NF-4) / $4 }'
+    read -r owall ops < "$T/ours$np"
+    grep "Loop time" "$T/lmp" | awk -v np=$np -v owall="$owall" -v ops="$ops" '{
+      lps = $(NF-1) * $(NF-4) / $4
+      printf "%-34s %9d particles %6d steps %8.1f s  %9.3g particle-steps/s\n",
+        "(a) LAMMPS SMD ULSPH, " np " rank" (np > 1 ? "s" : ""), $(NF-1), $(NF-4), $4, lps
+      printf "%-34s ours (stepping) / LAMMPS (loop): %.2fx per particle-step, %.2fx per simulated time (%.1f s against %.1f s)\n",
+        "", ops / lps, $4 / owall, owall, $4 }'
   done
 else
   echo "(a) LAMMPS SMD: no lmp with MACHDYN at $LMP (bench/lammps/build.sh builds one); skipped"
