@@ -237,6 +237,34 @@ TEST(Solver, ListsOfAFineBodyNextToACoarseOneAreSizedToItsOwnSupport) {
   EXPECT_GT(s.grid().cutoff(), 8e-4); // the cells are sized to the coarse plate
 }
 
+// The force loop compacts each list to the pairs inside the kernel support, r < h_i + h_j (four
+// entries at a time where AVX2 is there, the rest one by one), and counts them: one pass's count
+// is that of a brute-force search over every pair. Mixed spacings make lists of many lengths.
+TEST(Solver, EachPassEvaluatesExactlyThePairsInsideTheKernelSupport) {
+  Scene sc = parse_scene(
+      base_scene("strength = false\nfailure = false\n", "end_time = 1\nquiet_skipping = false"),
+      "t");
+  Solver s(sc, fine_sphere_on_coarse_plate());
+  for (int k = 0; k < 30; ++k) // into the impact, so that the lattices are no longer regular
+    s.step();
+  const std::uint64_t before = s.pair_evaluations();
+  s.step(); // one force pass, at the positions the step ends with (kick 2 moves nothing)
+  const std::uint64_t pass = s.pair_evaluations() - before;
+  const ParticleStore& ps = s.particles();
+  const double *x = ps.f64(col::x), *y = ps.f64(col::y), *z = ps.f64(col::z);
+  const double* h = ps.f64(col::h);
+  const std::uint64_t n = s.owned_count();
+  std::uint64_t brute = 0;
+  for (std::uint64_t i = 0; i < n; ++i)
+    for (std::uint64_t j = 0; j < n; ++j) {
+      const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+      const double hij = 0.5 * (h[i] + h[j]);
+      brute += j != i && dx * dx + dy * dy + dz * dz < 4.0 * hij * hij;
+    }
+  ASSERT_GT(brute, 20 * n);
+  EXPECT_EQ(pass, brute);
+}
+
 TEST(Solver, ArtificialStressVectorAndPowPathsAgree) {
   // n = 4 takes the vectorised integer-power path, n = 4 + 1e-12 the scalar pow path: the same
   // physics to round-off.
