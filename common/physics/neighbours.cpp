@@ -1,8 +1,8 @@
 #include "common/physics/neighbours.hpp"
 
+#include "common/core/compress4.hpp"
 #include "common/core/error.hpp"
 
-#include "common/core/compress4.hpp"
 #include <algorithm>
 #include <array>
 #include <bit>

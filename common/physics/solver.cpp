@@ -1177,7 +1177,7 @@ void Solver::force_pass() {
   if (compatible_) { // room for the kernel-support bits of every list (one word per 64 entries)
     if (smask_gen_ != grid_.generation()) {
       smask_gen_ = grid_.generation();
-      smask_off_.resize(P.n + 1);
+      smask_off_.resize(P.n);
       std::uint64_t w = 0;
       for (std::uint64_t i = 0; i < P.n; ++i) {
         smask_off_[i] = std::uint32_t(w);
@@ -1185,7 +1185,6 @@ void Solver::force_pass() {
       }
       if (w > std::numeric_limits<std::uint32_t>::max())
         throw RuntimeFailure("neighbour lists too long for the support masks");
-      smask_off_[P.n] = std::uint32_t(w);
       smask_.resize(w);
     }
     P.smask = smask_.data();
