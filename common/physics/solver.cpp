@@ -20,6 +20,7 @@
 #include "common/physics/kernel.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -27,6 +28,7 @@
 #include <omp.h>
 #include <sstream>
 #include <tuple>
+#include <unistd.h>
 
 namespace sph {
 
@@ -243,6 +245,43 @@ inline void sub_outer(double (*acc)[kLanes], int c0, std::uint32_t l, double V, 
       acc[c0 + 3 * a + b][l] -= V * u[a] * g[b];
 }
 
+// nb blocks of the pair-term store for one particle (kNoStore when it is full): from this
+// thread's share, which it takes from the store kTakeBlocks at a time (one atomic operation per
+// share, not per particle).
+constexpr std::uint64_t kTakeBlocks = 1024;
+inline std::uint64_t take_blocks(const Solver::Ptrs& P, std::uint64_t nb) {
+  struct Share {
+    std::uint64_t pass = ~std::uint64_t(0), next = 0, end = 0;
+  };
+  static thread_local Share sh;
+  if (sh.pass != P.tpass) sh = {P.tpass, 0, 0};
+  if (sh.next + nb > sh.end) {
+    const std::uint64_t want = std::max(nb, kTakeBlocks);
+    sh.next = std::atomic_ref<std::uint64_t>(*P.tnext).fetch_add(want, std::memory_order_relaxed);
+    sh.end = sh.next + want;
+  }
+  const std::uint64_t o = sh.next;
+  if (o + nb > P.tcap) return kNoStore;
+  sh.next += nb;
+  return o;
+}
+
+// A block of pair terms to the store, past the caches (the energy loop reads it much later).
+inline void stream_block(PairT& dst, const PairT& src) {
+#if defined(__AVX__)
+  for (int c = 0; c < 3; ++c)
+    for (int h = 0; h < 8; h += 4)
+      _mm256_stream_pd(&dst.t[c][h], _mm256_load_pd(&src.t[c][h]));
+#else
+  dst = src;
+#endif
+}
+inline void store_fence() {
+#if defined(__AVX__)
+  _mm_sfence();
+#endif
+}
+
 // The per-thread buffer of a compacted list of up to cnt entries and its padding (only grows).
 inline std::uint32_t* list_buffer(std::vector<std::uint32_t>& jl, std::uint32_t cnt) {
   if (jl.size() < cnt + kLanes) jl.resize(cnt + kLanes);
@@ -329,10 +368,15 @@ inline std::uint32_t masked_list(const std::uint32_t* idx, std::uint32_t cnt,
                                  const std::uint64_t* mask, std::uint32_t dummy,
                                  std::vector<std::uint32_t>& jl) {
   std::uint32_t* out = list_buffer(jl, cnt);
-  std::uint32_t n = 0;
-  for (std::uint32_t w = 0; w * 64 < cnt; ++w)
-    for (std::uint64_t b = mask[w]; b; b &= b - 1)
-      out[n++] = idx[w * 64 + std::uint32_t(std::countr_zero(b))];
+  std::uint32_t n = 0, k = 0;
+#if defined(__AVX2__)
+  const auto& lut = compress4_table(); // four entries at a time, as compact_list
+  for (; k + 4 <= cnt; k += 4)
+    n += compress4_store(lut, out + n, _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx + k)),
+                         unsigned(mask[k >> 6] >> (k & 63)) & 15u);
+#endif
+  for (; k < cnt; ++k)
+    if (mask[k >> 6] >> (k & 63) & 1) out[n++] = idx[k];
   pad_list<PAD>(out, n, dummy);
   return n;
 }
@@ -348,174 +392,254 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
   constexpr bool pad = ASM != 2 && !IFC; // the others run scalar (pow, unpacked columns)
   const std::uint32_t dummy = std::uint32_t(P.nt);
   std::uint64_t pairs = 0;
-#pragma omp parallel for schedule(dynamic, 128) reduction(+ : pairs)
-  for (std::uint64_t i = 0; i < P.n; ++i) {
-    static thread_local std::vector<std::uint32_t> jl;
-    if (!P.active[i]) {
-      P.ax[i] = P.ay[i] = P.az[i] = 0.0;
-      P.drho[i] = 0.0;
-      P.B[i] = 0.0;
-      P.mumax[i] = 0.0;
-      P.lone[i] = 0;
-      if constexpr (STR)
-        for (int c = 0; c < 6; ++c)
-          P.dS[c][i] = 0.0;
-      if constexpr (VH) P.dh[i] = 0.0;
-      if constexpr (XS) P.xsx[i] = P.xsy[i] = P.xsz[i] = 0.0;
-      continue;
-    }
-    const PairIn& qi = Q[i];
-    const double hi = qi.h, rhoi = qi.rho;
-    const std::uint32_t np = compact_list<PER, pad>(Q, K, lst[i], cnt[i], qi, dummy, jl,
-                                                    P.smask ? P.smask + P.smask_off[i] : nullptr);
-    const std::uint32_t* J = jl.data();
-    // Per-lane partial sums, reduced in a fixed order after the loop; lane l takes the list
-    // entries l, l + kLanes, ... (with `pad`; else every entry goes to lane 0).
-    enum {
-      kL00,
-      kL01,
-      kL02,
-      kL10,
-      kL11,
-      kL12,
-      kL20,
-      kL21,
-      kL22,
-      kM00,
-      kM01,
-      kM02,
-      kM10,
-      kM11,
-      kM12,
-      kM20,
-      kM21,
-      kM22,
-      kDV,
-      kAX,
-      kAY,
-      kAZ,
-      kBB,
-      kXX,
-      kXY,
-      kXZ,
-      kMU,
-      kNACC
-    };
-    // Only the sums this instantiation uses are zeroed (the others are neither written nor read).
-    constexpr auto used = [](int c) {
-      if (c <= kL22) return STR;
-      if (c <= kM22) return CORR;
-      if (c == kDV) return !STR;
-      if (c >= kXX && c <= kXZ) return XS;
-      return true;
-    };
-    alignas(64) double acc[kNACC][kLanes];
-    for (int c = 0; c < kNACC; ++c)
-      if (used(c))
-        for (std::uint32_t l = 0; l < kLanes; ++l)
-          acc[c][l] = 0.0;
-    constexpr std::uint32_t W = pad ? kLanes : 1; // lanes: entries of the list per block
-    const std::uint32_t nk = (np + W - 1) / W * W;
-    for (std::uint32_t b = 0; b < nk; b += W) {
+#pragma omp parallel reduction(+ : pairs)
+  {
+#pragma omp for schedule(dynamic, 128) nowait
+    for (std::uint64_t i = 0; i < P.n; ++i) {
+      static thread_local std::vector<std::uint32_t> jl;
+      if (!P.active[i]) {
+        P.ax[i] = P.ay[i] = P.az[i] = 0.0;
+        P.drho[i] = 0.0;
+        P.B[i] = 0.0;
+        P.mumax[i] = 0.0;
+        P.lone[i] = 0;
+        if constexpr (STR)
+          for (int c = 0; c < 6; ++c)
+            P.dS[c][i] = 0.0;
+        if constexpr (VH) P.dh[i] = 0.0;
+        if constexpr (XS) P.xsx[i] = P.xsy[i] = P.xsz[i] = 0.0;
+        continue;
+      }
+      const PairIn& qi = Q[i];
+      const double hi = qi.h, rhoi = qi.rho;
+      const std::uint32_t np = compact_list<PER, pad>(Q, K, lst[i], cnt[i], qi, dummy, jl,
+                                                      P.smask ? P.smask + P.smask_off[i] : nullptr);
+      const std::uint32_t* J = jl.data();
+      constexpr std::uint32_t W = pad ? kLanes : 1; // lanes: entries of the list per block
+      const std::uint32_t nk = (np + W - 1) / W * W;
+      // The pair terms t_ij go to this particle's blocks of the store, if it has room (else to a
+      // scratch block, and the energy loop computes them again).
+      alignas(64) PairT scratch;
+      PairT* Tb = nullptr;
+      if constexpr (pad) {
+        if (P.toff) {
+          const std::uint64_t o = take_blocks(P, nk / W);
+          P.toff[i] = std::uint32_t(o);
+          if (o != kNoStore) Tb = P.tst + o;
+        }
+      }
+      // Per-lane partial sums, reduced in a fixed order after the loop; lane l takes the list
+      // entries l, l + kLanes, ... (with `pad`; else every entry goes to lane 0).
+      enum {
+        kL00,
+        kL01,
+        kL02,
+        kL10,
+        kL11,
+        kL12,
+        kL20,
+        kL21,
+        kL22,
+        kM00,
+        kM01,
+        kM02,
+        kM10,
+        kM11,
+        kM12,
+        kM20,
+        kM21,
+        kM22,
+        kDV,
+        kAX,
+        kAY,
+        kAZ,
+        kBB,
+        kXX,
+        kXY,
+        kXZ,
+        kMU,
+        kNACC
+      };
+      // Only the sums this instantiation uses are zeroed (the others are neither written nor read).
+      constexpr auto used = [](int c) {
+        if (c <= kL22) return STR;
+        if (c <= kM22) return CORR;
+        if (c == kDV) return !STR;
+        if (c >= kXX && c <= kXZ) return XS;
+        return true;
+      };
+      alignas(64) double acc[kNACC][kLanes];
+      for (int c = 0; c < kNACC; ++c)
+        if (used(c))
+          for (std::uint32_t l = 0; l < kLanes; ++l)
+            acc[c][l] = 0.0;
+      for (std::uint32_t b = 0; b < nk; b += W) {
+        PairT& tb = scratch;
 #pragma omp simd simdlen(8)
-      for (std::uint32_t l = 0; l < W; ++l) {
-        const std::uint32_t k = b + l;
-        const std::uint32_t j = J[k];
-        const PairIn& qj = Q[j];
-        const PairGeom pg = pair_geometry<PER>(K, qi, qj);
-        const double dx = pg.dx, dy = pg.dy, dz = pg.dz, r2 = pg.r2, hij = pg.hij, w = pg.w;
-        const double gx = pg.gx, gy = pg.gy, gz = pg.gz;
-        const double vijx = pg.vijx, vijy = pg.vijy, vijz = pg.vijz;
-        const double mj = qj.m;
-        const double Vj = mj / qj.rho;
-        if constexpr (STR) {
-          sub_outer(acc, kL00, l, Vj, vijx, vijy, vijz, gx, gy, gz); // L -= V v_ij (x) grad W
-          if constexpr (CORR) sub_outer(acc, kM00, l, Vj, dx, dy, dz, gx, gy, gz); // M, likewise
-        } else {
-          acc[kDV][l] -= Vj * (vijx * gx + vijy * gy + vijz * gz);
+        for (std::uint32_t l = 0; l < W; ++l) {
+          const std::uint32_t k = b + l;
+          const std::uint32_t j = J[k];
+          const PairIn& qj = Q[j];
+          const PairGeom pg = pair_geometry<PER>(K, qi, qj);
+          const double dx = pg.dx, dy = pg.dy, dz = pg.dz, r2 = pg.r2, hij = pg.hij, w = pg.w;
+          const double gx = pg.gx, gy = pg.gy, gz = pg.gz;
+          const double vijx = pg.vijx, vijy = pg.vijy, vijz = pg.vijz;
+          const double mj = qj.m;
+          const double Vj = mj / qj.rho;
+          if constexpr (STR) {
+            sub_outer(acc, kL00, l, Vj, vijx, vijy, vijz, gx, gy, gz); // L -= V v_ij (x) grad W
+            if constexpr (CORR) sub_outer(acc, kM00, l, Vj, dx, dy, dz, gx, gy, gz); // M, likewise
+          } else {
+            acc[kDV][l] -= Vj * (vijx * gx + vijy * gy + vijz * gz);
+          }
+          double tx, ty, tz, mu;
+          PairTerm<STR, ASM, PER, IFC>::eval(P, K, i, j, qi, qj, dx, dy, dz, r2, hij, w, gx, gy, gz,
+                                             vijx, vijy, vijz, tx, ty, tz, mu);
+          tb.t[0][l] = tx;
+          tb.t[1][l] = ty;
+          tb.t[2][l] = tz;
+          acc[kMU][l] = std::max(acc[kMU][l], k < np ? -mu : 0.0);
+          acc[kAX][l] += mj * tx;
+          acc[kAY][l] += mj * ty;
+          acc[kAZ][l] += mj * tz;
+          acc[kBB][l] += mj * (qj.vx * tx + qj.vy * ty + qj.vz * tz);
+          if constexpr (XS) {
+            const double f = 2.0 * mj / (rhoi + qj.rho) * w;
+            acc[kXX][l] -= f * vijx;
+            acc[kXY][l] -= f * vijy;
+            acc[kXZ][l] -= f * vijz;
+          }
         }
-        double tx, ty, tz, mu;
-        PairTerm<STR, ASM, PER, IFC>::eval(P, K, i, j, qi, qj, dx, dy, dz, r2, hij, w, gx, gy, gz,
-                                           vijx, vijy, vijz, tx, ty, tz, mu);
-        acc[kMU][l] = std::max(acc[kMU][l], k < np ? -mu : 0.0);
-        acc[kAX][l] += mj * tx;
-        acc[kAY][l] += mj * ty;
-        acc[kAZ][l] += mj * tz;
-        acc[kBB][l] += mj * (qj.vx * tx + qj.vy * ty + qj.vz * tz);
-        if constexpr (XS) {
-          const double f = 2.0 * mj / (rhoi + qj.rho) * w;
-          acc[kXX][l] -= f * vijx;
-          acc[kXY][l] -= f * vijy;
-          acc[kXZ][l] -= f * vijz;
+        if (Tb) stream_block(Tb[b / W], scratch);
+      }
+      // Lanes summed as a balanced tree (a fixed order, short dependency chains); only the sums
+      // this instantiation uses.
+      static_assert(kLanes == 8);
+      auto red = [&](int c) {
+        const double* a = acc[c];
+        return ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
+      };
+      double mumax = acc[kMU][0];
+      for (std::uint32_t l = 1; l < kLanes; ++l)
+        mumax = std::max(mumax, acc[kMU][l]);
+      const double ax = red(kAX), ay = red(kAY), az = red(kAZ), B = red(kBB);
+      const double xsx = XS ? red(kXX) : 0.0, xsy = XS ? red(kXY) : 0.0, xsz = XS ? red(kXZ) : 0.0;
+      double divv = STR ? 0.0 : red(kDV);
+      const double L00 = STR ? red(kL00) : 0.0, L01 = STR ? red(kL01) : 0.0,
+                   L02 = STR ? red(kL02) : 0.0, L10 = STR ? red(kL10) : 0.0,
+                   L11 = STR ? red(kL11) : 0.0, L12 = STR ? red(kL12) : 0.0,
+                   L20 = STR ? red(kL20) : 0.0, L21 = STR ? red(kL21) : 0.0,
+                   L22 = STR ? red(kL22) : 0.0;
+      const double M00 = CORR ? red(kM00) : 0.0, M01 = CORR ? red(kM01) : 0.0,
+                   M02 = CORR ? red(kM02) : 0.0, M10 = CORR ? red(kM10) : 0.0,
+                   M11 = CORR ? red(kM11) : 0.0, M12 = CORR ? red(kM12) : 0.0,
+                   M20 = CORR ? red(kM20) : 0.0, M21 = CORR ? red(kM21) : 0.0,
+                   M22 = CORR ? red(kM22) : 0.0;
+      (void)M00, (void)M01, (void)M02, (void)M10, (void)M11, (void)M12, (void)M20, (void)M21,
+          (void)M22;
+      (void)xsx, (void)xsy, (void)xsz, (void)L01, (void)L02, (void)L10, (void)L12, (void)L20,
+          (void)L21;
+      P.ax[i] = ax;
+      P.ay[i] = ay;
+      P.az[i] = az;
+      P.B[i] = B;
+      P.mumax[i] = mumax;
+      P.lone[i] = np == 0;
+      pairs += std::uint64_t(np);
+      if constexpr (STR) divv = L00 + L11 + L22;
+      // 0 - x (not -x) so that a zero rate is +0, as for skipped particles.
+      P.drho[i] = 0.0 - rhoi * divv;
+      if constexpr (VH) P.dh[i] = 0.0 - hi / 3.0 * divv;
+      if constexpr (XS) {
+        P.xsx[i] = K.xsph * xsx;
+        P.xsy[i] = K.xsph * xsy;
+        P.xsz[i] = K.xsph * xsz;
+      }
+      if constexpr (STR) {
+        const MaterialParams& mp = mats[P.mat[i]];
+        double Lc[3][3] = {{L00, L01, L02}, {L10, L11, L12}, {L20, L21, L22}};
+        if constexpr (CORR) {
+          const double M[3][3] = {{M00, M01, M02}, {M10, M11, M12}, {M20, M21, M22}};
+          correct_gradient(Lc, M);
         }
+        const Mat3 L = {{{Lc[0][0], Lc[0][1], Lc[0][2]},
+                         {Lc[1][0], Lc[1][1], Lc[1][2]},
+                         {Lc[2][0], Lc[2][1], Lc[2][2]}}};
+        const double G = P.failed && P.failed[i] ? 0.0 : shear_modulus(mp.strength, P.T[i]);
+        SymTensor3 S{P.Sp[0][i], P.Sp[1][i], P.Sp[2][i], P.Sp[3][i], P.Sp[4][i], P.Sp[5][i]};
+        SymTensor3 d;
+        if (G > 0.0) d = jaumann_rate(L, S, G);
+        P.dS[0][i] = d.xx;
+        P.dS[1][i] = d.yy;
+        P.dS[2][i] = d.zz;
+        P.dS[3][i] = d.xy;
+        P.dS[4][i] = d.xz;
+        P.dS[5][i] = d.yz;
       }
     }
-    // Lanes summed as a balanced tree (a fixed order, short dependency chains); only the sums
-    // this instantiation uses.
-    static_assert(kLanes == 8);
-    auto red = [&](int c) {
-      const double* a = acc[c];
-      return ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
-    };
-    double mumax = acc[kMU][0];
-    for (std::uint32_t l = 1; l < kLanes; ++l)
-      mumax = std::max(mumax, acc[kMU][l]);
-    const double ax = red(kAX), ay = red(kAY), az = red(kAZ), B = red(kBB);
-    const double xsx = XS ? red(kXX) : 0.0, xsy = XS ? red(kXY) : 0.0, xsz = XS ? red(kXZ) : 0.0;
-    double divv = STR ? 0.0 : red(kDV);
-    const double L00 = STR ? red(kL00) : 0.0, L01 = STR ? red(kL01) : 0.0,
-                 L02 = STR ? red(kL02) : 0.0, L10 = STR ? red(kL10) : 0.0,
-                 L11 = STR ? red(kL11) : 0.0, L12 = STR ? red(kL12) : 0.0,
-                 L20 = STR ? red(kL20) : 0.0, L21 = STR ? red(kL21) : 0.0,
-                 L22 = STR ? red(kL22) : 0.0;
-    const double M00 = CORR ? red(kM00) : 0.0, M01 = CORR ? red(kM01) : 0.0,
-                 M02 = CORR ? red(kM02) : 0.0, M10 = CORR ? red(kM10) : 0.0,
-                 M11 = CORR ? red(kM11) : 0.0, M12 = CORR ? red(kM12) : 0.0,
-                 M20 = CORR ? red(kM20) : 0.0, M21 = CORR ? red(kM21) : 0.0,
-                 M22 = CORR ? red(kM22) : 0.0;
-    (void)M00, (void)M01, (void)M02, (void)M10, (void)M11, (void)M12, (void)M20, (void)M21,
-        (void)M22;
-    (void)xsx, (void)xsy, (void)xsz, (void)L01, (void)L02, (void)L10, (void)L12, (void)L20,
-        (void)L21;
-    P.ax[i] = ax;
-    P.ay[i] = ay;
-    P.az[i] = az;
-    P.B[i] = B;
-    P.mumax[i] = mumax;
-    P.lone[i] = np == 0;
-    pairs += std::uint64_t(np);
-    if constexpr (STR) divv = L00 + L11 + L22;
-    // 0 - x (not -x) so that a zero rate is +0, as for skipped particles.
-    P.drho[i] = 0.0 - rhoi * divv;
-    if constexpr (VH) P.dh[i] = 0.0 - hi / 3.0 * divv;
-    if constexpr (XS) {
-      P.xsx[i] = K.xsph * xsx;
-      P.xsy[i] = K.xsph * xsy;
-      P.xsz[i] = K.xsph * xsz;
-    }
-    if constexpr (STR) {
-      const MaterialParams& mp = mats[P.mat[i]];
-      double Lc[3][3] = {{L00, L01, L02}, {L10, L11, L12}, {L20, L21, L22}};
-      if constexpr (CORR) {
-        const double M[3][3] = {{M00, M01, M02}, {M10, M11, M12}, {M20, M21, M22}};
-        correct_gradient(Lc, M);
-      }
-      const Mat3 L = {{{Lc[0][0], Lc[0][1], Lc[0][2]},
-                       {Lc[1][0], Lc[1][1], Lc[1][2]},
-                       {Lc[2][0], Lc[2][1], Lc[2][2]}}};
-      const double G = P.failed && P.failed[i] ? 0.0 : shear_modulus(mp.strength, P.T[i]);
-      SymTensor3 S{P.Sp[0][i], P.Sp[1][i], P.Sp[2][i], P.Sp[3][i], P.Sp[4][i], P.Sp[5][i]};
-      SymTensor3 d;
-      if (G > 0.0) d = jaumann_rate(L, S, G);
-      P.dS[0][i] = d.xx;
-      P.dS[1][i] = d.yy;
-      P.dS[2][i] = d.zz;
-      P.dS[3][i] = d.xy;
-      P.dS[4][i] = d.xz;
-      P.dS[5][i] = d.yz;
-    }
+    store_fence(); // this thread's streamed pair terms visible once the region ends
   }
   return pairs;
+}
+
+// The energy sums of one particle from its stored pair terms: lane l of Cl and Dl takes list
+// entries l, l + 8, ... (as the recomputing loop below), C += m_j (a_j . t_ij) and D likewise with
+// the previous accelerations, the same operations in the same order. With AVX2 the neighbours'
+// rows (ax, ay, az, aox | aoy, aoz, m, pad) are loaded whole, four at a time, and transposed.
+inline void stored_energy_sums(const AccIn* A, const std::uint32_t* J, const PairT* Tb,
+                               std::uint32_t nk, double* Cl, double* Dl) {
+#if defined(__AVX2__)
+  __m256d c[2] = {_mm256_load_pd(Cl), _mm256_load_pd(Cl + 4)};
+  __m256d d[2] = {_mm256_load_pd(Dl), _mm256_load_pd(Dl + 4)};
+  for (std::uint32_t b = 0; b < nk; b += kLanes) {
+    const PairT& tb = Tb[b / kLanes];
+    for (int hf = 0; hf < 2; ++hf) {
+      const std::uint32_t* jj = J + b + 4 * hf;
+      const double* r0 = &A[jj[0]].ax;
+      const double* r1 = &A[jj[1]].ax;
+      const double* r2 = &A[jj[2]].ax;
+      const double* r3 = &A[jj[3]].ax;
+      // rows' first halves: ax ay az aox; second halves: aoy aoz m pad
+      const __m256d a0 = _mm256_load_pd(r0), a1 = _mm256_load_pd(r1);
+      const __m256d a2 = _mm256_load_pd(r2), a3 = _mm256_load_pd(r3);
+      const __m256d b0 = _mm256_load_pd(r0 + 4), b1 = _mm256_load_pd(r1 + 4);
+      const __m256d b2 = _mm256_load_pd(r2 + 4), b3 = _mm256_load_pd(r3 + 4);
+      const __m256d u0 = _mm256_unpacklo_pd(a0, a1), u1 = _mm256_unpackhi_pd(a0, a1);
+      const __m256d u2 = _mm256_unpacklo_pd(a2, a3), u3 = _mm256_unpackhi_pd(a2, a3);
+      const __m256d ax = _mm256_permute2f128_pd(u0, u2, 0x20);
+      const __m256d ay = _mm256_permute2f128_pd(u1, u3, 0x20);
+      const __m256d az = _mm256_permute2f128_pd(u0, u2, 0x31);
+      const __m256d aox = _mm256_permute2f128_pd(u1, u3, 0x31);
+      const __m256d w0 = _mm256_unpacklo_pd(b0, b1), w1 = _mm256_unpackhi_pd(b0, b1);
+      const __m256d w2 = _mm256_unpacklo_pd(b2, b3), w3 = _mm256_unpackhi_pd(b2, b3);
+      const __m256d aoy = _mm256_permute2f128_pd(w0, w2, 0x20);
+      const __m256d aoz = _mm256_permute2f128_pd(w1, w3, 0x20);
+      const __m256d m = _mm256_permute2f128_pd(w0, w2, 0x31);
+      const __m256d tx = _mm256_load_pd(&tb.t[0][4 * hf]);
+      const __m256d ty = _mm256_load_pd(&tb.t[1][4 * hf]);
+      const __m256d tz = _mm256_load_pd(&tb.t[2][4 * hf]);
+      const __m256d sc = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(ax, tx), _mm256_mul_pd(ay, ty)),
+                                       _mm256_mul_pd(az, tz));
+      const __m256d sd = _mm256_add_pd(
+          _mm256_add_pd(_mm256_mul_pd(aox, tx), _mm256_mul_pd(aoy, ty)), _mm256_mul_pd(aoz, tz));
+      c[hf] = _mm256_add_pd(c[hf], _mm256_mul_pd(m, sc));
+      d[hf] = _mm256_add_pd(d[hf], _mm256_mul_pd(m, sd));
+    }
+  }
+  _mm256_store_pd(Cl, c[0]), _mm256_store_pd(Cl + 4, c[1]);
+  _mm256_store_pd(Dl, d[0]), _mm256_store_pd(Dl + 4, d[1]);
+#else
+  for (std::uint32_t b = 0; b < nk; b += kLanes) {
+    const PairT& tb = Tb[b / kLanes];
+#pragma omp simd simdlen(8)
+    for (std::uint32_t l = 0; l < kLanes; ++l) {
+      const AccIn& aj = A[J[b + l]];
+      const double tx = tb.t[0][l], ty = tb.t[1][l], tz = tb.t[2][l];
+      Cl[l] += aj.m * (aj.ax * tx + aj.ay * ty + aj.az * tz);
+      Dl[l] += aj.m * (aj.aox * tx + aj.aoy * ty + aj.aoz * tz);
+    }
+  }
+#endif
 }
 
 // Second pass of the compatible energy update: C_i = sum m_j a_j.t_ij, D_i = sum m_j a_old_j.t_ij.
@@ -540,8 +664,22 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
     const std::uint32_t* J = jl.data();
     constexpr std::uint32_t W = pad ? kLanes : 1; // as in force_loop
     const std::uint32_t nk = (np + W - 1) / W * W;
+    std::uint32_t nk_done = 0;
     alignas(64) double Cl[kLanes] = {}, Dl[kLanes] = {};
-    for (std::uint32_t b = 0; b < nk; b += W) {
+    if constexpr (pad) {
+      if (P.toff &&
+          P.toff[i] != kNoStore) { // the force loop's t_ij: the same values, so the same sums
+        const PairT* Tb = P.tst + P.toff[i];
+        if (i + 2 < P.n && P.toff[i + 2] != kNoStore) { // two particles ahead
+          const char* nx = reinterpret_cast<const char*>(P.tst + P.toff[i + 2]);
+          for (int c = 0; c < 12; ++c)
+            __builtin_prefetch(nx + 64 * c);
+        }
+        stored_energy_sums(A, J, Tb, nk, Cl, Dl);
+        nk_done = nk;
+      }
+    }
+    for (std::uint32_t b = nk_done; b < nk; b += W) {
 #pragma omp simd simdlen(8)
       for (std::uint32_t l = 0; l < W; ++l) {
         const std::uint32_t j = J[b + l];
@@ -626,6 +764,12 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
   n_own_ = ps_.size();
   next_id0_ = ps_.next_id();
   compatible_ = scene_.run.energy_update == "compatible";
+  { // the pair-term store may take a quarter of the machine's memory (shared by the ranks)
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    const double bytes = pages > 0 && page > 0 ? double(pages) * double(page) : 4e9;
+    const double blocks = bytes / 4.0 / double(std::max(1, comm_.size())) / sizeof(PairT);
+    tstore_budget_ = std::uint64_t(std::min(blocks, double(kNoStore - 1)));
+  }
   const char* need[] = {col::x,  col::y,    col::z,   col::vx, col::vy,
                         col::vz, col::mass, col::rho, col::h};
   for (const char* c : need)
@@ -1192,6 +1336,23 @@ void Solver::force_pass() {
   } else {
     P.smask = nullptr;
   }
+  // The store of pair terms for the energy loop (the vectorised loops only: not with the pow
+  // path of artificial stress or pressure-only interfaces).
+  const bool store =
+      compatible_ && scene_.run.store_pair_terms && !(fx & 8) && !((fx & 2) && general);
+  if (store) {
+    if (toff_.size() < P.n) toff_.resize(P.n);
+    P.tst = tst_.data();
+    P.tcap = tst_.size();
+    P.toff = toff_.data();
+    tnext_ = 0;
+    P.tnext = &tnext_;
+    static std::atomic<std::uint64_t> passes{0}; // unique over all solvers (take_blocks' shares)
+    P.tpass = ++passes;
+  } else {
+    P.tst = nullptr;
+    P.toff = nullptr;
+  }
   pair_evals_ += ftab[fx | general << 7](P, K, grid_, mats_);
   if (initialised_ && scene_.run.any_wall_friction()) wall_friction(dt_);
   if (compatible_) {
@@ -1199,7 +1360,27 @@ void Solver::force_pass() {
     pack_accelerations();
     etab[(fx & 63) | general << 6](P, K, grid_);
   }
+  if (store) { // room for all of the next pass (1/8 more), within the memory budget
+    const std::uint64_t need = tnext_;
+    if (need > tst_.size() && tst_.size() < tstore_budget_) {
+      const std::uint64_t want = std::min(need + need / 8, tstore_budget_);
+      std::vector<PairT>().swap(tst_);
+      tst_.resize(want);
+    }
+  }
   check_finite_rates();
+}
+
+void Solver::limit_pair_store(std::uint64_t bytes) {
+  tstore_budget_ = std::min<std::uint64_t>(bytes / sizeof(PairT), kNoStore - 1);
+  if (tst_.size() > tstore_budget_) {
+    std::vector<PairT>().swap(tst_);
+    tst_.resize(tstore_budget_);
+  }
+}
+
+std::uint64_t Solver::pair_store_bytes() const {
+  return tst_.size() * sizeof(PairT);
 }
 
 void Solver::pack_pair_inputs() {
@@ -1257,7 +1438,7 @@ void Solver::pack_accelerations() {
   for (std::uint64_t i = 0; i < n; ++i) {
     AccIn& r = a[i];
     r.ax = P.ax[i], r.ay = P.ay[i], r.az = P.az[i];
-    r.aox = P.aox[i], r.aoy = P.aoy[i], r.aoz = P.aoz[i], r.pad[0] = r.pad[1] = 0.0;
+    r.aox = P.aox[i], r.aoy = P.aoy[i], r.aoz = P.aoz[i], r.m = P.m[i], r.pad = 0.0;
   }
   P.qa = a;
 }

@@ -21,6 +21,7 @@ namespace sph {
 
 struct PairIn; // packed pair-loop inputs (solver_ptrs.hpp)
 struct AccIn;
+struct PairT;
 struct AsIn;
 
 /// Global sums of the state, for the diagnostics log and the conservation tests.
@@ -180,6 +181,12 @@ private:
 public:
   /// Number of bodies currently dormant (for tests and the progress line).
   int dormant_bodies() const;
+  /// Caps the store of pair terms of the compatible energy update (`run.store_pair_terms`) at
+  /// `bytes` (default: a quarter of the machine's memory, shared by the ranks); particles beyond
+  /// it have their terms recomputed, with the same results. For tests and memory-bound runs.
+  void limit_pair_store(std::uint64_t bytes);
+  /// Bytes the store of pair terms holds now.
+  std::uint64_t pair_store_bytes() const;
 
 private:
 public:
@@ -192,6 +199,10 @@ private:
   std::vector<std::uint64_t> smask_;            ///< kernel-support bits of the list entries (Ptrs)
   std::vector<std::uint32_t> smask_off_;        ///< each particle's first word in smask_
   std::uint64_t smask_gen_ = ~std::uint64_t(0); ///< the list build smask_off_ was made for
+  std::vector<PairT> tst_;          ///< stored pair terms of the compatible energy update (Ptrs)
+  std::vector<std::uint32_t> toff_; ///< each particle's first block in tst_ (or kNoStore)
+  std::uint64_t tstore_budget_ = 0; ///< most blocks tst_ may take (a share of the memory)
+  std::uint64_t tnext_ = 0;         ///< blocks of tst_ handed out in this pass
   void pack_pair_inputs();
   void pack_accelerations();
 

@@ -2,6 +2,7 @@
 #pragma once
 #include "common/physics/solver.hpp"
 
+#include <atomic>
 #include <cstdint>
 
 namespace sph {
@@ -15,9 +16,16 @@ struct alignas(64) PairIn {
   double rho, cs, s[6];
 };
 /// Packed accelerations for the second pass of the compatible energy update: the new (a) and
-/// the previous force pass's (ao); padded to one cache line.
+/// the previous force pass's (ao), and the mass (as in PairIn); padded to one cache line.
 struct alignas(64) AccIn {
-  double ax, ay, az, aox, aoy, aoz, pad[2];
+  double ax, ay, az, aox, aoy, aoz, m, pad;
+};
+
+/// The momentum-bracket vectors t_ij = T_ij grad W_ij of one block of kLanes (8) compacted list
+/// entries, as the force loop computed them (x of the 8 entries, then y, then z), kept for the
+/// energy loop of the same pass (compatible energy; docs/solver.md, "Stored pair terms").
+struct alignas(64) PairT {
+  double t[3][8];
 };
 
 /// Packed artificial-stress inputs (with artificial stress on): the tensor R (xx, yy, zz, xy, xz,
@@ -51,6 +59,16 @@ struct Solver::Ptrs {
   /// pass takes the same neighbours without testing them again (compatible energy only).
   std::uint64_t* smask = nullptr;
   const std::uint32_t* smask_off = nullptr;
+  /// Stored pair terms (compatible energy, the vectorised loops): `tcap` blocks at `tst`, handed
+  /// out by `tnext` as the force loop reaches each particle; i's from block toff[i] on (kNoStore:
+  /// none, the energy loop recomputes them).
+  PairT* tst = nullptr;
+  std::uint32_t* toff = nullptr;
+  std::uint64_t tcap = 0;
+  std::uint64_t* tnext = nullptr; ///< taken with std::atomic_ref
+  std::uint64_t tpass = 0;        ///< this pass, unique in the process (take_blocks)
 };
+
+inline constexpr std::uint32_t kNoStore = ~std::uint32_t(0);
 
 } // namespace sph

@@ -202,6 +202,7 @@ std::string Scene::resolved_toml() const {
   o << "quiet_skipping = " << boolean(run.quiet_skipping) << "\n";
   o << "integrator = " << quote(run.integrator) << "\n";
   o << "energy_update = " << quote(run.energy_update) << "\n";
+  o << "store_pair_terms = " << boolean(run.store_pair_terms) << "\n";
   if (run.stop)
     o << "stop = { metric = " << quote(run.stop->metric) << ", body = " << quote(run.stop->body)
       << ", every = " << num(run.stop->every) << ", tolerance = " << num(run.stop->tolerance)

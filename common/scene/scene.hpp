@@ -142,6 +142,7 @@ struct RunSpec {
   /// compatible: kinetic + internal energy conserved to round-off (one more pair pass);
   /// standard: the usual SPH energy rate, cheaper, O(dt^2) energy error.
   std::string energy_update = "compatible";
+  bool store_pair_terms = true; ///< compatible energy: keep t_ij for its second pass (same results)
   std::optional<StopSpec> stop; ///< end the run once a metric has settled
   bool operator==(const RunSpec&) const = default;
 };

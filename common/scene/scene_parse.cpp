@@ -68,6 +68,7 @@ const Keys kRunKeys = {"end_time",
                        "quiet_skipping",
                        "integrator",
                        "energy_update",
+                       "store_pair_terms",
                        "stop"};
 const Keys kAxes = {"x", "y", "z"};
 const Keys kIntegrators = {"leapfrog"};
@@ -699,6 +700,7 @@ private:
     run.quiet_skipping = r.boolean("quiet_skipping").value_or(run.quiet_skipping);
     if (auto v = r.choice("integrator", kIntegrators)) run.integrator = *v;
     if (auto v = r.choice("energy_update", {"compatible", "standard"})) run.energy_update = *v;
+    run.store_pair_terms = r.boolean("store_pair_terms").value_or(run.store_pair_terms);
     if (const toml::node* n = r.get("stop")) run.stop = parse_settle(*n, r.key("stop"), "");
   }
 

@@ -347,6 +347,34 @@ TEST(Solver, QuietSkippingGivesIdenticalResults) {
   expect_same_state(a.particles(), b.particles());
 }
 
+// The compatible energy update's second pass takes the pair terms the force pass stored
+// (run.store_pair_terms) or computes them again: the same values either way, so the same bits,
+// also when the store is too small for every particle (those beyond it are recomputed).
+TEST(Solver, StoredPairTermsGiveIdenticalResults) {
+  const std::string ph =
+      "strength = true\nfailure = true\nartificial_stress = { epsilon = 0.3, n = 4 }\n";
+  Scene on = parse_scene(base_scene(ph, "end_time = 1\nquiet_skipping = false"), "t");
+  Scene off = parse_scene(
+      base_scene(ph, "end_time = 1\nquiet_skipping = false\nstore_pair_terms = false"), "t");
+  Solver a(on, sphere_on_plate(2.5e-4));
+  Solver b(off, sphere_on_plate(2.5e-4));
+  Solver c(on, sphere_on_plate(2.5e-4));
+  c.limit_pair_store(64 * 1024); // room for some of the particles only
+  for (int k = 0; k < 50; ++k) {
+    a.step();
+    b.step();
+    c.step();
+  }
+  EXPECT_GT(a.diagnostics().e_int, 0.0);                     // the impact happened
+  EXPECT_GT(a.pair_store_bytes(), 4 * c.pair_store_bytes()); // a stored every particle's terms
+  EXPECT_GT(c.pair_store_bytes(), 0u);                       // c some
+  EXPECT_EQ(b.pair_store_bytes(), 0u);                       // b none
+  EXPECT_EQ(a.time(), b.time());
+  expect_same_state(a.particles(), b.particles());
+  EXPECT_EQ(a.time(), c.time());
+  expect_same_state(a.particles(), c.particles());
+}
+
 TEST(Solver, DormantBodiesSleepUntilReachedAndChangeNothing) {
   auto make = [] {
     ParticleStore ps;
