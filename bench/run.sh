@@ -80,6 +80,8 @@ run_case "(c) + strength + failure" "$HERE/impact.toml" "${base[@]}"
 run_case "(c) + artificial stress" "$HERE/impact.toml" "${base[@]}" --set 'physics.artificial_stress={epsilon=0.3, n=4}'
 run_case "(c) + XSPH" "$HERE/impact.toml" "${base[@]}" --set physics.xsph=0.5
 run_case "(c) quiet skipping off" "$HERE/impact.toml" "${base[@]}" --set run.quiet_skipping=false
+run_case "(c) pair terms not stored" "$HERE/impact.toml" "${base[@]}" --set run.store_pair_terms=false
+run_case "(c) standard energy update" "$HERE/impact.toml" "${base[@]}" --set run.energy_update=standard
 echo
 echo "== (d) double-bumper scene, first 1 us (327,796 particles; bumper 2 and backwall untouched) =="
 DB="$HERE/../cases/double-bumper/scene.toml"

@@ -394,7 +394,7 @@ ParticleStore Solver::gather(const ParticleStore* local) const {
   const std::uint64_t* id = out.u64(col::id);
   if (initialised_ && out.has("xr")) {
     perm = NeighbourGrid::cell_order(out.f64("xr"), out.f64("yr"), out.f64("zr"), id, out.size(),
-                                     grid_.cutoff(), box_, dom_lo_.data());
+                                     grid_.cutoff(), box_, dom_lo_.data(), grid_.axes());
   } else {
     perm.resize(out.size());
     std::iota(perm.begin(), perm.end(), 0);

@@ -25,14 +25,17 @@ constexpr std::int64_t kBias = 1 << 20;
 constexpr std::int64_t kMaxCell = (1 << 21) - 1;
 
 struct CellFrame {
+  CellAxes axes{2, 1, 0}; // the axis of the key's most significant coordinate first
   std::array<double, 3> origin{};
   std::array<double, 3> size{};
   std::array<std::int64_t, 3> count{}; // cells along periodic axes (0 = not periodic)
 };
 
 CellFrame make_frame(const double* x, const double* y, const double* z, std::uint64_t n,
-                     double cell, const PeriodicBox& box, const double* origin) {
+                     double cell, const PeriodicBox& box, const double* origin,
+                     const CellAxes& axes) {
   CellFrame f;
+  f.axes = axes;
   const double* c[3] = {x, y, z};
   for (int a = 0; a < 3; ++a) {
     f.size[a] = cell;
@@ -65,9 +68,15 @@ inline std::int64_t cell_coord(const CellFrame& f, int a, double v) {
   return k;
 }
 
-inline std::uint64_t pack(std::int64_t i, std::int64_t j, std::int64_t k) {
-  return (std::uint64_t(k + kBias) << 42) | (std::uint64_t(j + kBias) << 21) |
-         std::uint64_t(i + kBias);
+// The key of cell c (coordinates along x, y, z): f.axes[0]'s coordinate most significant.
+inline std::uint64_t pack(const CellFrame& f, const std::int64_t* c) {
+  return (std::uint64_t(c[f.axes[0]] + kBias) << 42) | (std::uint64_t(c[f.axes[1]] + kBias) << 21) |
+         std::uint64_t(c[f.axes[2]] + kBias);
+}
+inline void unpack(const CellFrame& f, std::uint64_t key, std::int64_t* c) {
+  c[f.axes[0]] = std::int64_t(key >> 42) - kBias;
+  c[f.axes[1]] = std::int64_t((key >> 21) & 0x1FFFFF) - kBias;
+  c[f.axes[2]] = std::int64_t(key & 0x1FFFFF) - kBias;
 }
 
 std::uint64_t key_of(const CellFrame& f, double x, double y, double z) {
@@ -76,7 +85,8 @@ std::uint64_t key_of(const CellFrame& f, double x, double y, double z) {
       j < -kBias || k < -kBias)
     throw RuntimeFailure("particle domain spans more than 2^20 cells; particles have left any "
                          "sensible domain (check run.domain_margin)");
-  return pack(i, j, k);
+  const std::int64_t c[3] = {i, j, k};
+  return pack(f, c);
 }
 
 // The neighbours of particle i (at xi, yi, zi) among nc candidates, written to `out`: those
@@ -151,8 +161,9 @@ std::uint64_t scan(double xi, double yi, double zi, double ri, double c2, std::u
 std::vector<std::uint64_t> NeighbourGrid::cell_order(const double* x, const double* y,
                                                      const double* z, const std::uint64_t* ids,
                                                      std::uint64_t n, double cell,
-                                                     const PeriodicBox& box, const double* origin) {
-  CellFrame f = make_frame(x, y, z, n, cell, box, origin);
+                                                     const PeriodicBox& box, const double* origin,
+                                                     const CellAxes& axes) {
+  CellFrame f = make_frame(x, y, z, n, cell, box, origin, axes);
   std::vector<std::pair<std::uint64_t, std::uint64_t>> keyed(n);
 #pragma omp parallel for schedule(static)
   for (std::uint64_t i = 0; i < n; ++i)
@@ -177,7 +188,7 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
   if (n > std::numeric_limits<std::uint32_t>::max())
     throw RuntimeFailure("more than 2^32 particles in one process");
   cutoff_ = cutoff;
-  CellFrame f = make_frame(x, y, z, n, cutoff, box, origin);
+  CellFrame f = make_frame(x, y, z, n, cutoff, box, origin, axes_);
   std::vector<std::uint64_t> keys(n);
 #pragma omp parallel for schedule(static)
   for (std::uint64_t i = 0; i < n; ++i)
@@ -247,19 +258,20 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
 #pragma omp for schedule(dynamic, 16)
     for (std::int64_t cell = 0; cell < ncells; ++cell) {
       const std::uint64_t key = cell_keys_[cell];
-      const std::int64_t ci[3] = {std::int64_t(key & 0x1FFFFF) - kBias,
-                                  std::int64_t((key >> 21) & 0x1FFFFF) - kBias,
-                                  std::int64_t(key >> 42) - kBias};
+      std::int64_t ci[3];
+      unpack(f, key, ci);
       std::uint64_t seen[27];
       int nseen = 0;
       cx.clear(), cy.clear(), cz.clear(), cr.clear(), cj.clear();
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            std::int64_t c[3] = {ci[0] + dx, ci[1] + dy, ci[2] + dz};
+      // the 27 cells in key order (the slowest axis outermost)
+      for (int d0 = -1; d0 <= 1; ++d0)
+        for (int d1 = -1; d1 <= 1; ++d1)
+          for (int d2 = -1; d2 <= 1; ++d2) {
+            std::int64_t c[3] = {ci[0], ci[1], ci[2]};
+            c[f.axes[0]] += d0, c[f.axes[1]] += d1, c[f.axes[2]] += d2;
             for (int a = 0; a < 3; ++a)
               if (f.count[a]) c[a] = (c[a] % f.count[a] + f.count[a]) % f.count[a];
-            std::uint64_t k = pack(c[0], c[1], c[2]);
+            std::uint64_t k = pack(f, c);
             bool dup = false; // small periodic boxes can map two offsets onto one cell
             for (int s = 0; s < nseen; ++s)
               dup |= seen[s] == k;

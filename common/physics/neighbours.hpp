@@ -16,6 +16,11 @@ struct PeriodicBox {
   double length(int a) const { return hi[a] - lo[a]; }
 };
 
+/// The order of the axes in the cells' sort key, the slowest first: {2, 1, 0} sorts by z, then
+/// y, then x. A thin plate is best sorted with its thin axis fastest, so that the particles
+/// within reach of one cell layer of the slowest axis are few (they stay in the caches).
+using CellAxes = std::array<int, 3>;
+
 class NeighbourGrid {
 public:
   /// `block_entries`: the size of the blocks the lists are written into (a list longer than a
@@ -23,12 +28,16 @@ public:
   explicit NeighbourGrid(std::size_t block_entries = std::size_t(1) << 18)
       : block_(block_entries) {}
 
-  /// Sort key order for particles: by cell (z, y, x major), ties by `ids`.
-  /// Returns the permutation new[i] = old[perm[i]].
+  /// Sort key order for particles: by cell (the axes in the order `axes`, by default z, y, x
+  /// major), ties by `ids`. Returns the permutation new[i] = old[perm[i]].
   static std::vector<std::uint64_t> cell_order(const double* x, const double* y, const double* z,
                                                const std::uint64_t* ids, std::uint64_t n,
                                                double cell, const PeriodicBox& box,
-                                               const double* origin = nullptr);
+                                               const double* origin = nullptr,
+                                               const CellAxes& axes = {2, 1, 0});
+  /// The axis order of the cells for build() (default z, y, x major).
+  void set_axes(const CellAxes& axes) { axes_ = axes; }
+  const CellAxes& axes() const { return axes_; }
 
   /// Builds full neighbour lists: j is a neighbour of i (j != i) when |x_i - x_j| < cutoff
   /// (minimum image on periodic axes). Lists are ordered by cell, then by index.
@@ -73,6 +82,7 @@ private:
     std::uint32_t* take(std::size_t n, std::size_t block); ///< room for n entries, contiguous
   };
   std::size_t block_;
+  CellAxes axes_{2, 1, 0};
   std::vector<Arena> arenas_;
   std::vector<const std::uint32_t*> begin_;
   std::vector<std::uint32_t> count_;

@@ -879,6 +879,11 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     dt_ = A.at("solver.dt");
     skin_ = A.at("solver.skin");
     h_max_ = A.at("solver.h_max");
+    if (A.count("solver.cell_axes")) { // 100 a0 + 10 a1 + a2 (checkpoints before: z, y, x)
+      const int v = int(A.at("solver.cell_axes"));
+      grid_.set_axes({v / 100 % 10, v / 10 % 10, v % 10});
+    }
+    axes_chosen_ = true;
     if (comm_.rank() == 0) { // the run totals, counted once
       removed_count_ = std::uint64_t(A.at("solver.removed_count"));
       removed_mass_ = A.at("solver.removed_mass");
@@ -1127,6 +1132,7 @@ void Solver::rebuild() {
   }
   h_max_ = g * comm_.max(hmax);
   const double cutoff = 2.0 * comm_.max(rmax);
+  if (!axes_chosen_) choose_cell_axes(cutoff);
   if (comm_.distributed()) distribute(false);
   sort_owned(p_->x, p_->y, p_->z, cutoff);
   std::memcpy(p_->xr, p_->x, p_->n * sizeof(double));
@@ -1139,8 +1145,45 @@ void Solver::rebuild() {
               skip_.empty() ? nullptr : skip_.data(), p_->id, p_->n, p_->rl);
 }
 
+// The cells' axis order, once per run (kept in checkpoints): the axis along which the particles
+// occupy the most cell layers slowest, the fewest fastest (ties: z before y before x, the order
+// used before), counted over all ranks, so that a cell layer of the slowest axis holds few
+// particles: a thin plate is sorted across its face, its thickness fastest (make bench (a):
+// 1.03-1.09x on 2 threads, docs/performance.md).
+void Solver::choose_cell_axes(double cutoff) {
+  const double* c[3] = {p_->x, p_->y, p_->z};
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
+    for (std::uint64_t i = 0; i < p_->n; ++i)
+      lo[a] = std::min(lo[a], c[a][i]), hi[a] = std::max(hi[a], c[a][i]);
+  }
+  comm_.allreduce(lo, 3, Comm::Op::min);
+  comm_.allreduce(hi, 3, Comm::Op::max);
+  constexpr std::uint64_t kMaxBins = 1 << 16; // coarser layers beyond that
+  std::array<std::uint64_t, 3> layers{};
+  for (int a = 0; a < 3; ++a) {
+    if (!(hi[a] >= lo[a])) continue; // no particles
+    const double cells = std::floor((hi[a] - lo[a]) / cutoff) + 1.0;
+    const double per_bin = std::max(1.0, std::ceil(cells / double(kMaxBins)));
+    const std::uint64_t nb = std::uint64_t(std::ceil(cells / per_bin));
+    const double w = cutoff * per_bin;
+    std::vector<std::uint64_t> occ(nb, 0);
+    for (std::uint64_t i = 0; i < p_->n; ++i)
+      occ[std::min<std::uint64_t>(nb - 1, std::uint64_t((c[a][i] - lo[a]) / w))] = 1;
+    comm_.allreduce(occ.data(), int(nb), Comm::Op::max);
+    for (std::uint64_t v : occ)
+      layers[a] += v;
+  }
+  CellAxes ax{2, 1, 0};
+  std::stable_sort(ax.begin(), ax.end(), [&](int a, int b) { return layers[a] > layers[b]; });
+  grid_.set_axes(ax);
+  axes_chosen_ = true;
+}
+
 void Solver::sort_owned(const double* x, const double* y, const double* z, double cutoff) {
-  auto perm = NeighbourGrid::cell_order(x, y, z, p_->id, p_->n, cutoff, box_, dom_lo_.data());
+  auto perm =
+      NeighbourGrid::cell_order(x, y, z, p_->id, p_->n, cutoff, box_, dom_lo_.data(), grid_.axes());
   ps_.permute(perm);
   bind();
 }
@@ -1793,6 +1836,7 @@ void Solver::store_restart_attrs() {
   A["solver.skin"] = skin_;
   A["solver.h_max"] = h_max_;
   A["solver.cutoff"] = grid_.cutoff();
+  A["solver.cell_axes"] = 100 * grid_.axes()[0] + 10 * grid_.axes()[1] + grid_.axes()[2];
   double rm[4] = {double(removed_count_), removed_mass_, removed_ekin_, removed_eint_};
   comm_.allreduce(rm, 4, Comm::Op::sum);
   A["solver.removed_count"] = rm[0];

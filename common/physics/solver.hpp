@@ -165,6 +165,8 @@ private:
   void make_ghosts(double cutoff);
   void refresh_ghosts(int round);
   void sort_owned(const double* x, const double* y, const double* z, double cutoff);
+  void choose_cell_axes(double cutoff);
+  bool axes_chosen_ = false; ///< the grid's axis order is fixed for the run
 
   // Symmetry planes (symmetry.cpp): mirror images of the owned particles within the list
   // cutoff of the planes (and of their intersections), appended after any MPI ghosts, their
