@@ -183,6 +183,8 @@ private:
 public:
   /// Number of bodies currently dormant (for tests and the progress line).
   int dormant_bodies() const;
+  /// The cells' axis order chosen for this run (NeighbourGrid::set_axes), the slowest first.
+  CellAxes cell_axes() const { return grid_.axes(); }
   /// Caps the store of pair terms of the compatible energy update (`run.store_pair_terms`) at
   /// `bytes` (default: a quarter of the machine's memory, shared by the ranks); particles beyond
   /// it have their terms recomputed, with the same results. For tests and memory-bound runs.

@@ -350,6 +350,27 @@ TEST(Solver, QuietSkippingGivesIdenticalResults) {
 // The compatible energy update's second pass takes the pair terms the force pass stored
 // (run.store_pair_terms) or computes them again: the same values either way, so the same bits,
 // also when the store is too small for every particle (those beyond it are recomputed).
+// The cells are sorted with the axis of the most occupied cell layers slowest, the fewest
+// fastest (ties: z, y, x): a thin plate across its face, a rod along its length.
+TEST(Solver, CellsAreSortedWithTheAxisOfMostLayersSlowest) {
+  const double rho = library_material("Al2024-T3", "m").rho0;
+  auto axes_of = [&](const Vec3& hi) {
+    ParticleStore ps;
+    add_block(ps, {0, 0, 0}, hi, 2.5e-4, rho, {0, 0, 0}, 0, 0);
+    add_block(ps, {0, 0, -0.5e-3}, {1e-3, 1e-3, 0}, 2.5e-4, rho, {0, 0, 0}, 1, 0);
+    ps.meta.body_names = {"a", "b"};
+    ps.meta.material_names = {"Al2024-T3"};
+    Solver s(parse_scene(base_scene("", "end_time = 1"), "t"), std::move(ps));
+    s.step();
+    return s.cell_axes();
+  };
+  EXPECT_EQ(axes_of({8e-3, 4e-3, 0.5e-3}), (CellAxes{0, 1, 2})); // wide in x, thin in z
+  EXPECT_EQ(axes_of({4e-3, 8e-3, 0.5e-3}), (CellAxes{1, 0, 2}));
+  EXPECT_EQ(axes_of({4e-3, 4e-3, 0.5e-3}), (CellAxes{1, 0, 2})); // x and y tie: y first
+  EXPECT_EQ(axes_of({1e-3, 1e-3, 8e-3}), (CellAxes{2, 1, 0}));   // a rod along z
+  EXPECT_EQ(axes_of({1e-3, 6e-3, 3e-3}), (CellAxes{1, 2, 0}));
+}
+
 TEST(Solver, StoredPairTermsGiveIdenticalResults) {
   const std::string ph =
       "strength = true\nfailure = true\nartificial_stress = { epsilon = 0.3, n = 4 }\n";
