@@ -151,7 +151,7 @@ snapshot = "snap_000123.h5"
                "dt_initial = \"0.3 ns\"\nsnapshot_interval = \"0.7 us\"\ncheckpoint_interval = "
                "\"1.1 us\"\ncheckpoint_wall = 123\nperiodic = [\"x\", \"y\"]\nperiodic_min = "
                "[-0.021, -0.021, 0]\nperiodic_max = [0.021, 0.021, 0]\ndomain_margin = \"13 mm\"\n"
-               "quiet_skipping = false");
+               "quiet_skipping = false\nstore_pair_terms = false");
   t = replaced(t, "smoothing_ratio = 1.2", "smoothing_length = \"0.27 mm\"");
   t += R"(
 [[post.metric]]

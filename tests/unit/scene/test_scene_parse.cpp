@@ -165,6 +165,7 @@ periodic_min = ["-5 mm", "-5 mm", 0]
 periodic_max = ["5 mm", "5 mm", 0]
 domain_margin = "20 mm"
 quiet_skipping = false
+store_pair_terms = false
 integrator = "leapfrog"
 [post]
 snapshot = "snap_000010.h5"
@@ -275,6 +276,7 @@ body = "proj"
   EXPECT_DOUBLE_EQ(s.run.periodic_max[1], 5e-3);
   EXPECT_DOUBLE_EQ(s.run.domain_margin, 0.02);
   EXPECT_FALSE(s.run.quiet_skipping);
+  EXPECT_FALSE(s.run.store_pair_terms);
 
   EXPECT_EQ(s.post.snapshot, "snap_000010.h5");
   ASSERT_EQ(s.metrics.size(), 4u);
