@@ -245,6 +245,13 @@ inline void sub_outer(double (*acc)[kLanes], int c0, std::uint32_t l, double V, 
       acc[c0 + 3 * a + b][l] -= V * u[a] * g[b];
 }
 
+// The kLanes partial sums of a pair loop added as a balanced tree (a fixed order, short
+// dependency chains).
+inline double lane_sum(const double* a) {
+  static_assert(kLanes == 8);
+  return ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
+}
+
 // nb blocks of the pair-term store for one particle (kNoStore when it is full): from this
 // thread's share, which it takes from the store kTakeBlocks at a time (one atomic operation per
 // share, not per particle).
@@ -514,11 +521,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
       }
       // Lanes summed as a balanced tree (a fixed order, short dependency chains); only the sums
       // this instantiation uses.
-      static_assert(kLanes == 8);
-      auto red = [&](int c) {
-        const double* a = acc[c];
-        return ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
-      };
+      auto red = [&](int c) { return lane_sum(acc[c]); };
       double mumax = acc[kMU][0];
       for (std::uint32_t l = 1; l < kLanes; ++l)
         mumax = std::max(mumax, acc[kMU][l]);
@@ -664,42 +667,30 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
     const std::uint32_t* J = jl.data();
     constexpr std::uint32_t W = pad ? kLanes : 1; // as in force_loop
     const std::uint32_t nk = (np + W - 1) / W * W;
-    std::uint32_t nk_done = 0;
     alignas(64) double Cl[kLanes] = {}, Dl[kLanes] = {};
-    if constexpr (pad) {
-      if (P.toff &&
-          P.toff[i] != kNoStore) { // the force loop's t_ij: the same values, so the same sums
-        const PairT* Tb = P.tst + P.toff[i];
-        if (i + 2 < P.n && P.toff[i + 2] != kNoStore) { // two particles ahead
-          const char* nx = reinterpret_cast<const char*>(P.tst + P.toff[i + 2]);
-          for (int c = 0; c < 12; ++c)
-            __builtin_prefetch(nx + 64 * c);
-        }
-        stored_energy_sums(A, J, Tb, nk, Cl, Dl);
-        nk_done = nk;
-      }
-    }
-    for (std::uint32_t b = nk_done; b < nk; b += W) {
+    // The force loop's t_ij where it stored them (the same values, so the same sums), else
+    // computed again.
+    const bool stored = pad && P.toff && P.toff[i] != kNoStore;
+    if (stored)
+      stored_energy_sums(A, J, P.tst + P.toff[i], nk, Cl, Dl);
+    else
+      for (std::uint32_t b = 0; b < nk; b += W) {
 #pragma omp simd simdlen(8)
-      for (std::uint32_t l = 0; l < W; ++l) {
-        const std::uint32_t j = J[b + l];
-        const PairIn& qj = Q[j];
-        const PairGeom g = pair_geometry<PER>(K, qi, qj);
-        double tx, ty, tz, mu;
-        PairTerm<STR, ASM, PER, IFC>::eval(P, K, i, j, qi, qj, g.dx, g.dy, g.dz, g.r2, g.hij, g.w,
-                                           g.gx, g.gy, g.gz, g.vijx, g.vijy, g.vijz, tx, ty, tz,
-                                           mu);
-        const AccIn& aj = A[j];
-        Cl[l] += qj.m * (aj.ax * tx + aj.ay * ty + aj.az * tz);
-        Dl[l] += qj.m * (aj.aox * tx + aj.aoy * ty + aj.aoz * tz);
+        for (std::uint32_t l = 0; l < W; ++l) {
+          const std::uint32_t j = J[b + l];
+          const PairIn& qj = Q[j];
+          const PairGeom g = pair_geometry<PER>(K, qi, qj);
+          double tx, ty, tz, mu;
+          PairTerm<STR, ASM, PER, IFC>::eval(P, K, i, j, qi, qj, g.dx, g.dy, g.dz, g.r2, g.hij, g.w,
+                                             g.gx, g.gy, g.gz, g.vijx, g.vijy, g.vijz, tx, ty, tz,
+                                             mu);
+          const AccIn& aj = A[j];
+          Cl[l] += qj.m * (aj.ax * tx + aj.ay * ty + aj.az * tz);
+          Dl[l] += qj.m * (aj.aox * tx + aj.aoy * ty + aj.aoz * tz);
+        }
       }
-    }
-    auto red = [](const double* a) {
-      return ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
-    };
-    const double C = red(Cl), D = red(Dl);
-    P.Cc[i] = C;
-    P.Dd[i] = D;
+    P.Cc[i] = lane_sum(Cl);
+    P.Dd[i] = lane_sum(Dl);
   }
 }
 
@@ -880,8 +871,17 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     skin_ = A.at("solver.skin");
     h_max_ = A.at("solver.h_max");
     if (A.count("solver.cell_axes")) { // 100 a0 + 10 a1 + a2 (checkpoints before: z, y, x)
-      const int v = int(A.at("solver.cell_axes"));
-      grid_.set_axes({v / 100 % 10, v / 10 % 10, v % 10});
+      const double v = A.at("solver.cell_axes");
+      const CellAxes ax{int(v) / 100 % 10, int(v) / 10 % 10, int(v) % 10};
+      CellAxes sorted = ax;
+      std::sort(sorted.begin(), sorted.end());
+      if (!(v >= 0 && v < 1000 && v == std::floor(v)) || sorted != CellAxes{0, 1, 2}) {
+        std::ostringstream o;
+        o << "checkpoint attribute solver.cell_axes = " << v
+          << " is not an order of the axes 0, 1, 2 (e.g. 210)";
+        throw InputError(o.str());
+      }
+      grid_.set_axes(ax);
     }
     axes_chosen_ = true;
     if (comm_.rank() == 0) { // the run totals, counted once
@@ -916,15 +916,8 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     for (int a = 0; a < 3; ++a)
       for (std::uint64_t i = 0; i < n; ++i)
         if (v[a][i] == 0.0) v[a][i] = 0.0; // no negative zeros: quiet skipping stays exact
-    const double* c[3] = {p_->x, p_->y, p_->z};
     double lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
-      for (std::uint64_t i = 0; i < n; ++i)
-        lo[a] = std::min(lo[a], c[a][i]), hi[a] = std::max(hi[a], c[a][i]);
-    }
-    comm_.allreduce(lo, 3, Comm::Op::min);
-    comm_.allreduce(hi, 3, Comm::Op::max);
+    global_bounds(lo, hi);
     for (int a = 0; a < 3; ++a) {
       dom_lo_[a] = lo[a] - scene_.run.domain_margin;
       dom_hi_[a] = hi[a] + scene_.run.domain_margin;
@@ -1145,14 +1138,9 @@ void Solver::rebuild() {
               skip_.empty() ? nullptr : skip_.data(), p_->id, p_->n, p_->rl);
 }
 
-// The cells' axis order, once per run (kept in checkpoints): the axis along which the particles
-// occupy the most cell layers slowest, the fewest fastest (ties: z before y before x, the order
-// used before), counted over all ranks, so that a cell layer of the slowest axis holds few
-// particles: a thin plate is sorted across its face, its thickness fastest (make bench (a):
-// 1.03-1.09x on 2 threads, docs/performance.md).
-void Solver::choose_cell_axes(double cutoff) {
+// The bounding box of the owned particles over all ranks (inf / -inf along an axis without any).
+void Solver::global_bounds(double* lo, double* hi) const {
   const double* c[3] = {p_->x, p_->y, p_->z};
-  double lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     lo[a] = std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
     for (std::uint64_t i = 0; i < p_->n; ++i)
@@ -1160,6 +1148,18 @@ void Solver::choose_cell_axes(double cutoff) {
   }
   comm_.allreduce(lo, 3, Comm::Op::min);
   comm_.allreduce(hi, 3, Comm::Op::max);
+}
+
+// The cells' axis order, once per run (kept in checkpoints): the axis along which the particles
+// occupy the most cell layers slowest, the fewest fastest (ties: z before y before x, the order
+// used before), counted over all ranks, so that a cell layer of the slowest axis holds few
+// particles: a thin plate is sorted across its face, its thickness fastest (make bench (a):
+// 1.03-1.09x on 2 threads; the double-bumper scene, bodies apart along z, 2.7 % slower:
+// docs/performance.md).
+void Solver::choose_cell_axes(double cutoff) {
+  const double* c[3] = {p_->x, p_->y, p_->z};
+  double lo[3], hi[3];
+  global_bounds(lo, hi);
   constexpr std::uint64_t kMaxBins = 1 << 16; // coarser layers beyond that
   std::array<std::uint64_t, 3> layers{};
   for (int a = 0; a < 3; ++a) {
@@ -1379,10 +1379,9 @@ void Solver::force_pass() {
   } else {
     P.smask = nullptr;
   }
-  // The store of pair terms for the energy loop (the vectorised loops only: not with the pow
-  // path of artificial stress or pressure-only interfaces).
-  const bool store =
-      compatible_ && scene_.run.store_pair_terms && !(fx & 8) && !((fx & 2) && general);
+  // The store of pair terms for the energy loop (only the vectorised instantiations use it; the
+  // scalar ones, `pad` false in the loops, neither store nor read).
+  const bool store = compatible_ && scene_.run.store_pair_terms;
   if (store) {
     if (toff_.size() < P.n) toff_.resize(P.n);
     P.tst = tst_.data();

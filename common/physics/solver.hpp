@@ -165,6 +165,7 @@ private:
   void make_ghosts(double cutoff);
   void refresh_ghosts(int round);
   void sort_owned(const double* x, const double* y, const double* z, double cutoff);
+  void global_bounds(double* lo, double* hi) const;
   void choose_cell_axes(double cutoff);
   bool axes_chosen_ = false; ///< the grid's axis order is fixed for the run
 

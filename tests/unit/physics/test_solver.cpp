@@ -306,12 +306,29 @@ TEST(Solver, RestartReproducesUninterruptedRunBitForBit) {
   write_particles(f, a.particles(), kWrite | kCheckpoint);
   Solver b(sc, read_particles(f));
   std::remove(f.c_str());
+  EXPECT_NE(a.cell_axes(), (CellAxes{2, 1, 0})); // a plate: not the default order, so the
+  EXPECT_EQ(b.cell_axes(), a.cell_axes());       // checkpoint must have carried it
   for (int k = 0; k < 40; ++k) {
     a.step();
     b.step();
   }
   EXPECT_EQ(a.time(), b.time());
   expect_same_state(a.particles(), b.particles());
+}
+
+TEST(Solver, ACheckpointWithABadCellAxisOrderIsRejected) {
+  Scene sc = parse_scene(base_scene("", "end_time = 1"), "t");
+  Solver a(sc, sphere_on_plate(2.5e-4));
+  a.step();
+  a.store_restart_attrs();
+  for (double bad : {112.0, 9.0, -210.0, 21.5}) {
+    ParticleStore ps = a.particles();
+    ps.meta.attrs["solver.cell_axes"] = bad;
+    EXPECT_THROW(Solver(sc, std::move(ps)), InputError) << bad;
+  }
+  ParticleStore ok = a.particles();
+  ok.meta.attrs["solver.cell_axes"] = 12.0; // x, y, z
+  EXPECT_EQ(Solver(sc, std::move(ok)).cell_axes(), (CellAxes{0, 1, 2}));
 }
 
 TEST(Solver, ThreadCountDoesNotChangeResults) {
