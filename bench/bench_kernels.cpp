@@ -4,10 +4,12 @@
 #include "common/physics/artificial_stress.hpp"
 #include "common/physics/eos.hpp"
 #include "common/physics/kernel.hpp"
+#include "common/physics/neighbours.hpp"
 #include "common/physics/strength.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <vector>
 
 using namespace sph;
@@ -89,6 +91,48 @@ static void BM_ArtificialStress(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * 256);
 }
 BENCHMARK(BM_ArtificialStress);
+
+// The neighbour-list build of make bench (a)'s plate: a simple cubic lattice of 75 x 75 x 4
+// particles (spacing 0.4 mm, h = 1.005 spacing), each with the solver's list radius 1.15 h (the
+// support h plus half the skin 0.3 h), sorted by cell as the solver sorts them (the axis of most
+// layers slowest). Items: particles listed.
+static void BM_NeighbourBuild(benchmark::State& st) {
+  const double dx = 4e-4, h = 1.005 * dx, rl = 1.15 * h;
+  std::vector<double> x, y, z, r;
+  std::vector<std::uint64_t> id;
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 75; ++j)
+      for (int i = 0; i < 75; ++i) {
+        x.push_back(i * dx), y.push_back(j * dx), z.push_back(k * dx), r.push_back(rl);
+        id.push_back(id.size());
+      }
+  const std::uint64_t n = x.size();
+  const CellAxes axes{1, 0, 2};
+  const std::vector<std::uint64_t> perm = NeighbourGrid::cell_order(
+      x.data(), y.data(), z.data(), id.data(), n, 2 * rl, PeriodicBox{}, nullptr, axes);
+  auto sorted = [&](const std::vector<double>& v) {
+    std::vector<double> o(n);
+    for (std::uint64_t i = 0; i < n; ++i)
+      o[i] = v[perm[i]];
+    return o;
+  };
+  x = sorted(x), y = sorted(y), z = sorted(z);
+  for (std::uint64_t i = 0; i < n; ++i)
+    id[i] = perm[i];
+  NeighbourGrid g;
+  g.set_axes(axes);
+  std::uint64_t listed = 0;
+  for (auto _ : st) {
+    g.build(x.data(), y.data(), z.data(), n, 2 * rl, PeriodicBox{}, nullptr, nullptr, id.data(), n,
+            r.data());
+    listed = 0;
+    for (std::uint64_t i = 0; i < n; ++i)
+      listed += g.count(i);
+  }
+  st.SetItemsProcessed(std::int64_t(st.iterations() * n));
+  st.counters["entries_per_particle"] = double(listed) / double(n);
+}
+BENCHMARK(BM_NeighbourBuild)->Unit(benchmark::kMillisecond);
 
 // A kick-like loop over 48 columns of 1e6 doubles (24 read, 24 updated), the columns allocated
 // plainly (Arg 0: every one at the same page offset) or by ColumnAllocator (Arg 1: staggered).

@@ -81,8 +81,10 @@ inline void unpack(const CellFrame& f, std::uint64_t key, std::int64_t* c) {
 
 std::uint64_t key_of(const CellFrame& f, double x, double y, double z) {
   std::int64_t i = cell_coord(f, 0, x), j = cell_coord(f, 1, y), k = cell_coord(f, 2, z);
-  if (i + kBias > kMaxCell || j + kBias > kMaxCell || k + kBias > kMaxCell || i < -kBias ||
-      j < -kBias || k < -kBias)
+  // (one cell short of the key range at either end, so that every neighbouring cell of an
+  // occupied one has a key too)
+  if (i + kBias >= kMaxCell || j + kBias >= kMaxCell || k + kBias >= kMaxCell || i <= -kBias ||
+      j <= -kBias || k <= -kBias)
     throw RuntimeFailure("particle domain spans more than 2^20 cells; particles have left any "
                          "sensible domain (check run.domain_margin)");
   const std::int64_t c[3] = {i, j, k};
@@ -153,6 +155,53 @@ std::uint64_t scan(double xi, double yi, double zi, double ri, double c2, std::u
     out[m] = cj[s];
     m += (rx * rx + ry * ry + rz * rz < lim) & (cj[s] != i);
   }
+  return m;
+}
+
+// scan() over the slice [s, e) of the cell-sorted copies (sx, sy, sz, sr; sj the particle
+// indices), appending to out + m; returns the new count. The arrays hold 3 readable entries past
+// any slice (the last group of four is masked, not finished by a scalar loop); the output needs
+// room for 4 entries past its last kept one (compress4_store).
+template <bool RAD>
+std::uint64_t scan_slice(double xi, double yi, double zi, double ri, double c2, std::uint32_t i,
+                         const double* sx, const double* sy, const double* sz, const double* sr,
+                         const std::uint32_t* sj, std::uint64_t s, std::uint64_t e,
+                         std::uint32_t* out, std::uint64_t m) {
+#if defined(__AVX2__)
+  // The same products and sums in the same order as scan(), so the same lists.
+  const auto& lut = compress4_table();
+  const __m256d vx = _mm256_set1_pd(xi), vy = _mm256_set1_pd(yi), vz = _mm256_set1_pd(zi);
+  const __m256d vr = _mm256_set1_pd(ri), vc2 = _mm256_set1_pd(c2);
+  const __m128i vi = _mm_set1_epi32(int(i));
+  for (; s < e; s += 4) {
+    const __m256d rx = _mm256_sub_pd(vx, _mm256_loadu_pd(sx + s));
+    const __m256d ry = _mm256_sub_pd(vy, _mm256_loadu_pd(sy + s));
+    const __m256d rz = _mm256_sub_pd(vz, _mm256_loadu_pd(sz + s));
+    const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)),
+                                     _mm256_mul_pd(rz, rz));
+    __m256d lim = vc2;
+    if constexpr (RAD) {
+      const __m256d c = _mm256_add_pd(vr, _mm256_loadu_pd(sr + s));
+      lim = _mm256_mul_pd(c, c);
+    }
+    const __m128i j4 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sj + s));
+    const unsigned near = unsigned(_mm256_movemask_pd(_mm256_cmp_pd(r2, lim, _CMP_LT_OQ)));
+    const unsigned self = unsigned(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(j4, vi))));
+    const unsigned tail = e - s >= 4 ? 15u : (1u << (e - s)) - 1u;
+    m += compress4_store(lut, out + m, j4, near & ~self & tail);
+  }
+#else
+  for (; s < e; ++s) {
+    const double rx = xi - sx[s], ry = yi - sy[s], rz = zi - sz[s];
+    double lim = c2;
+    if constexpr (RAD) {
+      const double c = ri + sr[s];
+      lim = c * c;
+    }
+    out[m] = sj[s];
+    m += (rx * rx + ry * ry + rz * rz < lim) & (sj[s] != i);
+  }
+#endif
   return m;
 }
 
@@ -248,71 +297,76 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
   if (arenas_.size() < std::size_t(nt)) arenas_.resize(std::size_t(nt));
   for (Arena& a : arenas_)
     a.cur = a.used = 0;
+  if (!per) {
+    build_slices(&f, x, y, z, n_lists, cutoff, radius);
+  } else {
 #pragma omp parallel
-  {
-    Arena& A = arenas_[std::size_t(omp_get_thread_num())];
-    // The candidates of a cell (the particles of its 27 neighbour cells, in list order),
-    // gathered once per cell into contiguous arrays that every particle of the cell scans.
-    std::vector<double> cx, cy, cz, cr;
-    std::vector<std::uint32_t> cj;
+    {
+      Arena& A = arenas_[std::size_t(omp_get_thread_num())];
+      // The candidates of a cell (the particles of its 27 neighbour cells, in list order),
+      // gathered once per cell into contiguous arrays that every particle of the cell scans.
+      std::vector<double> cx, cy, cz, cr;
+      std::vector<std::uint32_t> cj;
 #pragma omp for schedule(dynamic, 16)
-    for (std::int64_t cell = 0; cell < ncells; ++cell) {
-      const std::uint64_t key = cell_keys_[cell];
-      std::int64_t ci[3];
-      unpack(f, key, ci);
-      std::uint64_t seen[27];
-      int nseen = 0;
-      cx.clear(), cy.clear(), cz.clear(), cr.clear(), cj.clear();
-      // the 27 cells in key order (the slowest axis outermost)
-      for (int d0 = -1; d0 <= 1; ++d0)
-        for (int d1 = -1; d1 <= 1; ++d1)
-          for (int d2 = -1; d2 <= 1; ++d2) {
-            std::int64_t c[3] = {ci[0], ci[1], ci[2]};
-            c[f.axes[0]] += d0, c[f.axes[1]] += d1, c[f.axes[2]] += d2;
-            for (int a = 0; a < 3; ++a)
-              if (f.count[a]) c[a] = (c[a] % f.count[a] + f.count[a]) % f.count[a];
-            std::uint64_t k = pack(f, c);
-            bool dup = false; // small periodic boxes can map two offsets onto one cell
-            for (int s = 0; s < nseen; ++s)
-              dup |= seen[s] == k;
-            if (dup) continue;
-            seen[nseen++] = k;
-            std::int64_t cc = k == key ? cell : find_cell(k);
-            if (cc < 0) continue;
-            for (std::uint64_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
-              const std::uint32_t j = order_[s];
-              cx.push_back(x[j]), cy.push_back(y[j]), cz.push_back(z[j]), cj.push_back(j);
-              if (radius) cr.push_back(radius[j]);
+      for (std::int64_t cell = 0; cell < ncells; ++cell) {
+        const std::uint64_t key = cell_keys_[cell];
+        std::int64_t ci[3];
+        unpack(f, key, ci);
+        std::uint64_t seen[27];
+        int nseen = 0;
+        cx.clear(), cy.clear(), cz.clear(), cr.clear(), cj.clear();
+        // the 27 cells in key order (the slowest axis outermost)
+        for (int d0 = -1; d0 <= 1; ++d0)
+          for (int d1 = -1; d1 <= 1; ++d1)
+            for (int d2 = -1; d2 <= 1; ++d2) {
+              std::int64_t c[3] = {ci[0], ci[1], ci[2]};
+              c[f.axes[0]] += d0, c[f.axes[1]] += d1, c[f.axes[2]] += d2;
+              for (int a = 0; a < 3; ++a)
+                if (f.count[a]) c[a] = (c[a] % f.count[a] + f.count[a]) % f.count[a];
+              std::uint64_t k = pack(f, c);
+              bool dup = false; // small periodic boxes can map two offsets onto one cell
+              for (int s = 0; s < nseen; ++s)
+                dup |= seen[s] == k;
+              if (dup) continue;
+              seen[nseen++] = k;
+              std::int64_t cc = k == key ? cell : find_cell(k);
+              if (cc < 0) continue;
+              for (std::uint64_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
+                const std::uint32_t j = order_[s];
+                cx.push_back(x[j]), cy.push_back(y[j]), cz.push_back(z[j]), cj.push_back(j);
+                if (radius) cr.push_back(radius[j]);
+              }
             }
+        const std::uint64_t nc = cj.size();
+        for (std::uint64_t s0 = cell_start_[cell]; s0 < cell_start_[cell + 1]; ++s0) {
+          const std::uint32_t i = order_[s0];
+          if (i >= n_lists) continue;
+          const double xi = x[i], yi = y[i], zi = z[i];
+          const double ri = radius ? radius[i] : 0.0;
+          std::uint32_t* out =
+              A.take(nc, block_); // every candidate is written, the neighbours kept
+          std::uint64_t m = 0;
+          if (per) {
+            for (std::uint64_t s = 0; s < nc; ++s) {
+              double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
+              if (L[0] > 0) rx -= L[0] * std::nearbyint(rx / L[0]);
+              if (L[1] > 0) ry -= L[1] * std::nearbyint(ry / L[1]);
+              if (L[2] > 0) rz -= L[2] * std::nearbyint(rz / L[2]);
+              const double c = radius ? ri + cr[s] : cutoff;
+              out[m] = cj[s];
+              m += (rx * rx + ry * ry + rz * rz < c * c) & (cj[s] != i);
+            }
+          } else if (radius) {
+            m = scan<true>(xi, yi, zi, ri, 0.0, i, cx.data(), cy.data(), cz.data(), cr.data(),
+                           cj.data(), nc, out);
+          } else {
+            m = scan<false>(xi, yi, zi, 0.0, c2, i, cx.data(), cy.data(), cz.data(), nullptr,
+                            cj.data(), nc, out);
           }
-      const std::uint64_t nc = cj.size();
-      for (std::uint64_t s0 = cell_start_[cell]; s0 < cell_start_[cell + 1]; ++s0) {
-        const std::uint32_t i = order_[s0];
-        if (i >= n_lists) continue;
-        const double xi = x[i], yi = y[i], zi = z[i];
-        const double ri = radius ? radius[i] : 0.0;
-        std::uint32_t* out = A.take(nc, block_); // every candidate is written, the neighbours kept
-        std::uint64_t m = 0;
-        if (per) {
-          for (std::uint64_t s = 0; s < nc; ++s) {
-            double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
-            if (L[0] > 0) rx -= L[0] * std::nearbyint(rx / L[0]);
-            if (L[1] > 0) ry -= L[1] * std::nearbyint(ry / L[1]);
-            if (L[2] > 0) rz -= L[2] * std::nearbyint(rz / L[2]);
-            const double c = radius ? ri + cr[s] : cutoff;
-            out[m] = cj[s];
-            m += (rx * rx + ry * ry + rz * rz < c * c) & (cj[s] != i);
-          }
-        } else if (radius) {
-          m = scan<true>(xi, yi, zi, ri, 0.0, i, cx.data(), cy.data(), cz.data(), cr.data(),
-                         cj.data(), nc, out);
-        } else {
-          m = scan<false>(xi, yi, zi, 0.0, c2, i, cx.data(), cy.data(), cz.data(), nullptr,
-                          cj.data(), nc, out);
+          A.used += m;
+          begin_[i] = out;
+          count_[i] = std::uint32_t(m);
         }
-        A.used += m;
-        begin_[i] = out;
-        count_[i] = std::uint32_t(m);
       }
     }
   }
@@ -320,6 +374,98 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
   // Blocks this build did not reach are given back (lists shrink when bodies retire or leave).
   for (Arena& a : arenas_)
     a.blocks.resize(std::min(a.blocks.size(), a.cur + 1));
+}
+
+// build() without periodic axes: the particles' coordinates (and radii) copied once into cell
+// order, so that the candidates of a row of three cells along the fastest axis are one
+// contiguous slice (no per-cell gathering, one cell lookup per row, 9 per cell instead of 26),
+// and each particle scans only the cells within `cutoff` of it (the box of a skipped cell is at
+// least `cutoff` away, so it holds no neighbour: the lists are the same, in the same order).
+void NeighbourGrid::build_slices(const void* frame, const double* x, const double* y,
+                                 const double* z, std::uint64_t n_lists, double cutoff,
+                                 const double* radius) {
+  const CellFrame& f = *static_cast<const CellFrame*>(frame);
+  const std::uint64_t m = order_.size();
+  constexpr std::uint64_t kSlack = 4; // readable entries past the last (scan_slice)
+  sx_.resize(m + kSlack), sy_.resize(m + kSlack), sz_.resize(m + kSlack);
+  sj_.resize(m + kSlack);
+  if (radius) sr_.resize(m + kSlack);
+#pragma omp parallel for schedule(static)
+  for (std::uint64_t s = 0; s < m + kSlack; ++s) {
+    const std::uint32_t j = s < m ? order_[s] : order_.empty() ? 0 : order_[m - 1];
+    const bool real = s < m;
+    sx_[s] = real ? x[j] : 0.0, sy_[s] = real ? y[j] : 0.0, sz_[s] = real ? z[j] : 0.0;
+    sj_[s] = real ? j : 0;
+    if (radius) sr_[s] = real ? radius[j] : 0.0;
+  }
+  const double c2 = cutoff * cutoff;
+  // A cell is skipped when the squared distance from the particle to its box is at least this
+  // (a margin for the round-off of the cell coordinates).
+  const double skip2 = c2 * (1.0 + 1e-6);
+  const std::int64_t ncells = std::int64_t(cell_keys_.size());
+  const int a0 = f.axes[0], a1 = f.axes[1], a2 = f.axes[2];
+#pragma omp parallel
+  {
+    Arena& A = arenas_[std::size_t(omp_get_thread_num())];
+#pragma omp for schedule(dynamic, 16)
+    for (std::int64_t cell = 0; cell < ncells; ++cell) {
+      std::int64_t ci[3];
+      unpack(f, cell_keys_[cell], ci);
+      // The 9 rows (offsets along the two slow axes, in key order); in each, the sorted range of
+      // the cells at offsets -1, 0, +1 along the fastest axis (`at[r][d]` .. `at[r][d + 1]`,
+      // empty for an unoccupied cell).
+      std::uint64_t at[9][4];
+      std::uint64_t total = 0;
+      for (int r = 0; r < 9; ++r) {
+        std::int64_t c[3] = {ci[0], ci[1], ci[2]};
+        c[a0] += r / 3 - 1, c[a1] += r % 3 - 1, c[a2] -= 1; // all within the key range (key_of)
+        const std::uint64_t k0 = pack(f, c); // the fastest axis is the key's lowest bits
+        std::int64_t q =
+            std::lower_bound(cell_keys_.begin(), cell_keys_.end(), k0) - cell_keys_.begin();
+        for (int d = 0; d < 3; ++d) {
+          at[r][d] = q < ncells ? cell_start_[q] : m;
+          if (q < ncells && cell_keys_[q] == k0 + std::uint64_t(d)) ++q;
+        }
+        at[r][3] = q < ncells ? cell_start_[q] : m;
+        total += at[r][3] - at[r][0];
+      }
+      double lo[3], hi[3]; // this cell's box
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = f.origin[a] + double(ci[a]) * f.size[a];
+        hi[a] = f.origin[a] + double(ci[a] + 1) * f.size[a];
+      }
+      for (std::uint64_t s0 = cell_start_[cell]; s0 < cell_start_[cell + 1]; ++s0) {
+        const std::uint32_t i = order_[s0];
+        if (i >= n_lists) continue;
+        const double xi = x[i], yi = y[i], zi = z[i];
+        const double ri = radius ? radius[i] : 0.0;
+        const double p[3] = {xi, yi, zi};
+        // squared gaps to the neighbouring cells below (0) and above (2) along each axis
+        double gap[3][3];
+        for (int a = 0; a < 3; ++a) {
+          const double below = std::max(0.0, p[a] - lo[a]), above = std::max(0.0, hi[a] - p[a]);
+          gap[a][0] = below * below, gap[a][1] = 0.0, gap[a][2] = above * above;
+        }
+        std::uint32_t* out = A.take(total + 4, block_);
+        std::uint64_t cnt = 0;
+        for (int r = 0; r < 9; ++r) {
+          const double g01 = gap[a0][r / 3] + gap[a1][r % 3];
+          if (g01 >= skip2) continue;
+          const int dlo = g01 + gap[a2][0] >= skip2 ? 1 : 0;
+          const int dhi = g01 + gap[a2][2] >= skip2 ? 2 : 3;
+          const std::uint64_t s = at[r][dlo], e = at[r][dhi];
+          if (s >= e) continue;
+          cnt = radius ? scan_slice<true>(xi, yi, zi, ri, 0.0, i, sx_.data(), sy_.data(),
+                                          sz_.data(), sr_.data(), sj_.data(), s, e, out, cnt)
+                       : scan_slice<false>(xi, yi, zi, 0.0, c2, i, sx_.data(), sy_.data(),
+                                           sz_.data(), nullptr, sj_.data(), s, e, out, cnt);
+        }
+        A.used += cnt;
+        begin_[i] = out;
+        count_[i] = std::uint32_t(cnt);
+      }
+    }
+  }
 }
 
 std::uint32_t* NeighbourGrid::Arena::take(std::size_t n, std::size_t block) {
@@ -340,7 +486,9 @@ std::uint32_t* NeighbourGrid::Arena::take(std::size_t n, std::size_t block) {
 
 std::uint64_t NeighbourGrid::memory_bytes() const {
   std::uint64_t b = begin_.capacity() * 8 + count_.capacity() * 4 + cell_keys_.capacity() * 8 +
-                    cell_start_.capacity() * 8 + order_.capacity() * 4;
+                    cell_start_.capacity() * 8 + order_.capacity() * 4 +
+                    (sx_.capacity() + sy_.capacity() + sz_.capacity() + sr_.capacity()) * 8 +
+                    sj_.capacity() * 4;
   for (const Arena& a : arenas_)
     for (const Block& k : a.blocks)
       b += k.size * 4;

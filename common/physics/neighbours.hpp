@@ -81,7 +81,12 @@ private:
     std::size_t cur = 0, used = 0;
     std::uint32_t* take(std::size_t n, std::size_t block); ///< room for n entries, contiguous
   };
+  void build_slices(const void* frame, const double* x, const double* y, const double* z,
+                    std::uint64_t n_lists, double cutoff, const double* radius);
   std::size_t block_;
+  // build_slices: coordinates, radii and indices in cell order (kept for their capacity)
+  std::vector<double> sx_, sy_, sz_, sr_;
+  std::vector<std::uint32_t> sj_;
   CellAxes axes_{2, 1, 0};
   std::vector<Arena> arenas_;
   std::vector<const std::uint32_t*> begin_;

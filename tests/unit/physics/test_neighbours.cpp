@@ -194,3 +194,55 @@ TEST(Neighbours, PerParticleRadiiListPairsWithinTheSumOfTheirRadii) {
   std::fill(r.begin(), r.end(), 1.5);
   EXPECT_EQ(lists(3.0), brute_r());
 }
+
+TEST(Neighbours, ListsAreInCellKeyOrderThenIdOrder) {
+  // The documented order of a list (the solver's sums depend on it): by the neighbour's cell,
+  // the cells in key order for the chosen axis order (slowest first), then by id. Random points
+  // on a lattice-like cloud with per-particle radii, some particles without lists (ghosts), a
+  // non-default axis order and a fixed cell origin; expected order by brute force.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  Pts p;
+  std::vector<double> r;
+  std::vector<std::uint64_t> ids;
+  const int n = 2500;
+  for (int i = 0; i < n; ++i) {
+    p.x.push_back(12.0 * u(rng));
+    p.y.push_back(3.0 * u(rng));
+    p.z.push_back(7.0 * u(rng));
+    r.push_back(0.3 + 0.45 * u(rng));
+    ids.push_back(std::uint64_t(n - i) * 7919 % 100003);
+  }
+  const double cutoff = 1.5, origin[3] = {-0.2, -0.1, -0.3};
+  const std::uint64_t n_lists = 2000;
+  for (const CellAxes axes : {CellAxes{2, 1, 0}, CellAxes{1, 0, 2}, CellAxes{0, 2, 1}}) {
+    NeighbourGrid g;
+    g.set_axes(axes);
+    g.build(p.x.data(), p.y.data(), p.z.data(), n, cutoff, {}, origin, nullptr, ids.data(), n_lists,
+            r.data());
+    auto key = [&](std::uint32_t j) {
+      const double c[3] = {p.x[j], p.y[j], p.z[j]};
+      std::array<std::int64_t, 4> k{};
+      for (int a = 0; a < 3; ++a)
+        k[a] = std::int64_t(std::floor((c[axes[a]] - origin[axes[a]]) / cutoff));
+      k[3] = std::int64_t(ids[j]);
+      return k;
+    };
+    std::uint64_t total = 0;
+    for (std::uint32_t i = 0; i < std::uint32_t(n); ++i) {
+      std::vector<std::uint32_t> want;
+      if (i < n_lists)
+        for (std::uint32_t j = 0; j < std::uint32_t(n); ++j) {
+          const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+          const double c = r[i] + r[j];
+          if (i != j && dx * dx + dy * dy + dz * dz < c * c) want.push_back(j);
+        }
+      std::sort(want.begin(), want.end(),
+                [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+      const std::vector<std::uint32_t> got(g.list(i), g.list(i) + g.count(i));
+      ASSERT_EQ(got, want) << "particle " << i << ", axes " << axes[0] << axes[1] << axes[2];
+      total += got.size();
+    }
+    EXPECT_GT(total, 20000u);
+  }
+}
