@@ -870,6 +870,22 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     dt_ = A.at("solver.dt");
     skin_ = A.at("solver.skin");
     h_max_ = A.at("solver.h_max");
+    if (A.count("solver.skin_tenths")) { // checkpoints before: the fixed skin 0.3 h
+      const double v = A.at("solver.skin_tenths"), l = A.at("solver.last_build_step");
+      if (!(v >= kSkinMin && v <= kSkinMax && v == std::floor(v)) ||
+          !(l >= -1 && l <= double(step_) && l == std::floor(l))) {
+        std::ostringstream o;
+        o << "checkpoint attributes solver.skin_tenths = " << v
+          << ", solver.last_build_step = " << l << ": not a skin of " << kSkinMin << " to "
+          << kSkinMax << " tenths of h and a step of this run";
+        throw InputError(o.str());
+      }
+      skin10_ = int(v);
+      last_build_step_ = std::int64_t(l);
+    } else {
+      skin10_ = kSkinMin;
+      last_build_step_ = step_;
+    }
     if (A.count("solver.cell_axes")) { // 100 a0 + 10 a1 + a2 (checkpoints before: z, y, x)
       const double v = A.at("solver.cell_axes");
       const CellAxes ax{int(v) / 100 % 10, int(v) / 10 % 10, int(v) % 10};
@@ -926,7 +942,7 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     for (std::uint64_t i = 0; i < n; ++i)
       h_max_ = std::max(h_max_, p_->h[i]);
     h_max_ = comm_.max(h_max_);
-    skin_ = kSkin * h_max_;
+    skin_ = 0.1 * skin10_ * h_max_;
   }
 }
 
@@ -1111,19 +1127,23 @@ void Solver::rebuild() {
   remove_outside();
   n_global_ = comm_.sum(std::uint64_t(p_->n));
   if (n_global_ == 0) throw RuntimeFailure("every particle has left the domain");
-  // List radii: i lists j when r < rl_i + rl_j, rl = g h + s/2 with the skin s = 0.3 h and
-  // g = 1.1 with variable h (room to grow), else 1: each pair's own support h_i + h_j plus the
-  // two half skins, so a body of fine spacing next to a coarse one gets short lists of its own
-  // (with equal h exactly the old single cutoff 2 h + s). The cells are sized to the largest.
+  // List radii: i lists j when r < rl_i + rl_j, rl = g h + s/2 with the skin s (adapt_skin; from
+  // 0.3 h) and g = 1.1 with variable h (room to grow), else 1: each pair's own support h_i + h_j
+  // plus the two half skins, so a body of fine spacing next to a coarse one gets short lists of
+  // its own (with equal h exactly the single cutoff 2 h + s). The cells are sized to the largest.
+  adapt_skin();
   const double g = scene_.physics.variable_h ? 1.1 : 1.0;
+  const double sk = 0.1 * skin10_;
   double hmax = 0, rmax = 0;
   for (std::uint64_t i = 0; i < p_->n; ++i) {
     const double hi = p_->h[i];
-    p_->rl[i] = g * hi + 0.5 * (kSkin * hi);
+    p_->rl[i] = g * hi + 0.5 * (sk * hi);
     hmax = std::max(hmax, hi);
     rmax = std::max(rmax, p_->rl[i]);
   }
-  h_max_ = g * comm_.max(hmax);
+  hmax = comm_.max(hmax);
+  h_max_ = g * hmax;
+  skin_ = sk * hmax;
   const double cutoff = 2.0 * comm_.max(rmax);
   if (!axes_chosen_) choose_cell_axes(cutoff);
   if (comm_.distributed()) distribute(false);
@@ -1136,6 +1156,26 @@ void Solver::rebuild() {
   make_mirrors(cutoff);
   grid_.build(p_->x, p_->y, p_->z, p_->nt, cutoff, box_, dom_lo_.data(),
               skip_.empty() ? nullptr : skip_.data(), p_->id, p_->n, p_->rl);
+}
+
+// The skin of the lists, once per list build: a thicker skin makes lists longer (more entries for
+// the force pass to drop, more memory) and lets them last more steps. Lists that last at most 4
+// steps (a fast projectile, debris) thicken it by 0.1 h, up to 0.6 h; lists that last 16 steps or
+// more thin it by 0.1 h, down to 0.3 h (a quiet plate keeps the shortest lists). make bench (a):
+// 0.6 h is 7-15 % faster than 0.3 h, 0.8 h no faster than 0.6 h (docs/performance.md). The rule
+// sees only the global step count, so every rank, thread count and restart (the checkpoint keeps
+// the skin and the step) takes the same skins at the same builds; builds within one step (start-up,
+// a body waking or retiring) leave it alone.
+int next_skin_tenths(int skin10, std::int64_t lasted) {
+  if (lasted <= 4) return std::min(skin10 + 1, Solver::kSkinMax);
+  if (lasted >= 16) return std::max(skin10 - 1, Solver::kSkinMin);
+  return skin10;
+}
+
+void Solver::adapt_skin() {
+  if (last_build_step_ >= 0 && step_ > last_build_step_)
+    skin10_ = next_skin_tenths(skin10_, step_ - last_build_step_);
+  last_build_step_ = step_;
 }
 
 // The bounding box of the owned particles over all ranks (inf / -inf along an axis without any).
@@ -1833,6 +1873,8 @@ void Solver::store_restart_attrs() {
   A["solver.restart"] = 1;
   A["solver.dt"] = dt_;
   A["solver.skin"] = skin_;
+  A["solver.skin_tenths"] = skin10_;
+  A["solver.last_build_step"] = double(last_build_step_);
   A["solver.h_max"] = h_max_;
   A["solver.cutoff"] = grid_.cutoff();
   A["solver.cell_axes"] = 100 * grid_.axes()[0] + 10 * grid_.axes()[1] + grid_.axes()[2];

@@ -101,6 +101,10 @@ public:
   std::uint64_t pair_evaluations() const { return pair_evals_; }
   /// Neighbour-list builds in this process so far.
   std::uint64_t list_rebuilds() const { return rebuilds_; }
+  /// The list skin now, in smoothing lengths: from kSkinMin tenths of h, adapted at each list
+  /// build to how long the lists lasted (next_skin_tenths), kept in checkpoints.
+  double list_skin() const { return 0.1 * skin10_; }
+  static constexpr int kSkinMin = 3, kSkinMax = 6;
 
 private:
   void setup_columns();
@@ -123,7 +127,9 @@ private:
   NeighbourGrid grid_;
   PeriodicBox box_;
   double skin_ = 0, h_max_ = 0;
-  static constexpr double kSkin = 0.3; ///< list skin, in smoothing lengths of each particle
+  int skin10_ = kSkinMin;
+  std::int64_t last_build_step_ = -1; ///< the step of the last list build that adapted the skin
+  void adapt_skin();
   double time_ = 0, dt_ = 0;
   std::int64_t step_ = 0;
   std::string limiter_;
@@ -215,6 +221,11 @@ public:
   ~Solver();
   Solver(Solver&&) noexcept;
 };
+
+/// The list skin (tenths of h) for the next lists, given the skin of the last ones and how many
+/// steps they lasted: 0.1 h thicker when they lasted at most 4 steps, thinner when 16 or more,
+/// within Solver::kSkinMin .. kSkinMax.
+int next_skin_tenths(int skin10, std::int64_t lasted);
 
 /// Builds MaterialParams for a material and the scene's physics switches.
 MaterialParams make_material_params(const Material& m, const PhysicsSpec& ph);

@@ -159,11 +159,11 @@ TEST(Solver, PlanarShockMatchesHugoniotAt6kms) {
 }
 
 namespace {
-ParticleStore sphere_on_plate(double dx) {
+ParticleStore sphere_on_plate(double dx, double speed_factor = 1.0) {
   ParticleStore ps;
   const double rho = library_material("Al2024-T3", "m").rho0;
   add_block(ps, {-3e-3, -3e-3, -0.8e-3}, {3e-3, 3e-3, 0}, dx, rho, {0, 0, 0}, 0, 0);
-  add_sphere(ps, {0, 0, 1.0e-3 + 0.6 * dx}, 1.0e-3, dx, rho, {0, 0, -3900}, 1, 0);
+  add_sphere(ps, {0, 0, 1.0e-3 + 0.6 * dx}, 1.0e-3, dx, rho, {0, 0, -3900 * speed_factor}, 1, 0);
   ps.meta.body_names = {"a", "b"};
   ps.meta.material_names = {"Al2024-T3"};
   return ps;
@@ -297,8 +297,9 @@ TEST(Solver, EnergyConservedWithStrengthAndFailure) {
 }
 
 TEST(Solver, RestartReproducesUninterruptedRunBitForBit) {
+  // (11.7 km/s, so that the list skin has thickened by the checkpoint)
   Scene sc = parse_scene(base_scene("strength = true\nfailure = true\n", "end_time = 1"), "t");
-  Solver a(sc, sphere_on_plate(2.5e-4));
+  Solver a(sc, sphere_on_plate(2.5e-4, 3.0));
   for (int k = 0; k < 30; ++k)
     a.step();
   a.store_restart_attrs();
@@ -306,8 +307,10 @@ TEST(Solver, RestartReproducesUninterruptedRunBitForBit) {
   write_particles(f, a.particles(), kWrite | kCheckpoint);
   Solver b(sc, read_particles(f));
   std::remove(f.c_str());
-  EXPECT_NE(a.cell_axes(), (CellAxes{2, 1, 0})); // a plate: not the default order, so the
-  EXPECT_EQ(b.cell_axes(), a.cell_axes());       // checkpoint must have carried it
+  EXPECT_NE(a.cell_axes(), (CellAxes{2, 1, 0}));           // a plate: not the default order, so the
+  EXPECT_EQ(b.cell_axes(), a.cell_axes());                 // checkpoint must have carried it
+  EXPECT_GT(a.list_skin(), 0.1 * Solver::kSkinMin + 1e-9); // the impact thickened the skin, and
+  EXPECT_EQ(b.list_skin(), a.list_skin());                 // the checkpoint carried it
   for (int k = 0; k < 40; ++k) {
     a.step();
     b.step();
@@ -329,6 +332,47 @@ TEST(Solver, ACheckpointWithABadCellAxisOrderIsRejected) {
   ParticleStore ok = a.particles();
   ok.meta.attrs["solver.cell_axes"] = 12.0; // x, y, z
   EXPECT_EQ(Solver(sc, std::move(ok)).cell_axes(), (CellAxes{0, 1, 2}));
+}
+
+TEST(Solver, TheListSkinFollowsHowLongTheListsLasted) {
+  // The rule: thicker by a tenth of h after lists that lasted at most 4 steps, thinner after 16
+  // or more, within the bounds.
+  EXPECT_EQ(next_skin_tenths(3, 1), 4);
+  EXPECT_EQ(next_skin_tenths(3, 4), 4);
+  EXPECT_EQ(next_skin_tenths(Solver::kSkinMax, 2), Solver::kSkinMax);
+  EXPECT_EQ(next_skin_tenths(5, 5), 5);
+  EXPECT_EQ(next_skin_tenths(5, 15), 5);
+  EXPECT_EQ(next_skin_tenths(5, 16), 4);
+  EXPECT_EQ(next_skin_tenths(Solver::kSkinMin, 100), Solver::kSkinMin);
+  // In a run: a sphere at 11.7 km/s into a plate needs new lists every few steps, so the skin
+  // thickens; the lists' radii follow (rl = h + skin/2 without variable h). At 3.9 km/s the
+  // lists of the same set-up last 5 to 7 steps, and the skin stays.
+  Scene sc = parse_scene(base_scene("", "end_time = 1"), "t");
+  Solver slow(sc, sphere_on_plate(2.5e-4));
+  for (int k = 0; k < 60; ++k)
+    slow.step();
+  EXPECT_GT(slow.list_rebuilds(), 8u);
+  EXPECT_EQ(slow.list_skin(), 0.1 * Solver::kSkinMin);
+  Solver a(sc, sphere_on_plate(2.5e-4, 3.0));
+  EXPECT_EQ(a.list_skin(), 0.1 * Solver::kSkinMin);
+  for (int k = 0; k < 60; ++k)
+    a.step();
+  const double skin = a.list_skin();
+  EXPECT_GT(skin, 0.1 * Solver::kSkinMin + 1e-9);
+  EXPECT_LT(a.list_rebuilds(), 4 * slow.list_rebuilds());
+  const ParticleStore& ps = a.particles();
+  const double* h = ps.f64(col::h);
+  const double* rl = ps.f64("rl");
+  for (std::uint64_t i = 0; i < ps.size(); ++i)
+    ASSERT_EQ(rl[i], h[i] + 0.5 * (skin * h[i])) << i;
+  // A checkpoint's skin is validated (exit 2, not a skin outside the bounds).
+  a.store_restart_attrs();
+  for (auto [skin, last] : {std::pair{9.0, 1.0}, {2.0, 1.0}, {4.5, 1.0}, {4.0, 1e9}, {4.0, -3.0}}) {
+    ParticleStore bad = a.particles();
+    bad.meta.attrs["solver.skin_tenths"] = skin;
+    bad.meta.attrs["solver.last_build_step"] = last;
+    EXPECT_THROW(Solver(sc, std::move(bad)), InputError) << skin << " " << last;
+  }
 }
 
 TEST(Solver, ThreadCountDoesNotChangeResults) {
