@@ -12,9 +12,6 @@
 #include <numeric>
 #include <omp.h>
 #include <string>
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-#include <immintrin.h>
-#endif
 
 namespace sph {
 
@@ -91,84 +88,19 @@ std::uint64_t key_of(const CellFrame& f, double x, double y, double z) {
   return pack(f, c);
 }
 
-// The neighbours of particle i (at xi, yi, zi) among nc candidates, written to `out`: those
-// with r^2 < (ri + cr)^2 (RAD, per-pair radii) or r^2 < c2, other than i itself. Returns their
-// count. Branch-free: every candidate is written, the count advances only for neighbours.
-template <bool RAD>
-std::uint64_t scan(double xi, double yi, double zi, double ri, double c2, std::uint32_t i,
-                   const double* cx, const double* cy, const double* cz, const double* cr,
-                   const std::uint32_t* cj, std::uint64_t nc, std::uint32_t* out) {
-  std::uint64_t s = 0, m = 0;
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-  // Eight candidates at a time: the same products and sums in the same order as the scalar
-  // loop below (so the same lists), neighbours' indices compress-stored.
-  const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi);
-  const __m512d vr = _mm512_set1_pd(ri), vc2 = _mm512_set1_pd(c2);
-  const __m256i vi = _mm256_set1_epi32(int(i));
-  for (; s + 8 <= nc; s += 8) {
-    const __m512d rx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx + s));
-    const __m512d ry = _mm512_sub_pd(vy, _mm512_loadu_pd(cy + s));
-    const __m512d rz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz + s));
-    const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)),
-                                     _mm512_mul_pd(rz, rz));
-    __m512d lim = vc2;
-    if constexpr (RAD) {
-      const __m512d c = _mm512_add_pd(vr, _mm512_loadu_pd(cr + s));
-      lim = _mm512_mul_pd(c, c);
-    }
-    const __m256i j8 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cj + s));
-    const __mmask8 k = _mm512_cmp_pd_mask(r2, lim, _CMP_LT_OQ) & _mm256_cmpneq_epi32_mask(j8, vi);
-    _mm256_mask_compressstoreu_epi32(out + m, k, j8);
-    m += std::uint64_t(std::popcount(unsigned(k)));
-  }
-#elif defined(__AVX2__)
-  // Four candidates at a time, the kept indices compressed by a byte shuffle (compress4.hpp).
-  const auto& lut = compress4_table();
-  const __m256d vx = _mm256_set1_pd(xi), vy = _mm256_set1_pd(yi), vz = _mm256_set1_pd(zi);
-  const __m256d vr = _mm256_set1_pd(ri), vc2 = _mm256_set1_pd(c2);
-  const __m128i vi = _mm_set1_epi32(int(i));
-  for (; s + 4 <= nc; s += 4) {
-    const __m256d rx = _mm256_sub_pd(vx, _mm256_loadu_pd(cx + s));
-    const __m256d ry = _mm256_sub_pd(vy, _mm256_loadu_pd(cy + s));
-    const __m256d rz = _mm256_sub_pd(vz, _mm256_loadu_pd(cz + s));
-    const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)),
-                                     _mm256_mul_pd(rz, rz));
-    __m256d lim = vc2;
-    if constexpr (RAD) {
-      const __m256d c = _mm256_add_pd(vr, _mm256_loadu_pd(cr + s));
-      lim = _mm256_mul_pd(c, c);
-    }
-    const __m128i j4 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cj + s));
-    const unsigned near = unsigned(_mm256_movemask_pd(_mm256_cmp_pd(r2, lim, _CMP_LT_OQ)));
-    const unsigned self = unsigned(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(j4, vi))));
-    const unsigned k = near & ~self;
-    m += compress4_store(lut, out + m, j4, k);
-  }
-#endif
-  for (; s < nc; ++s) {
-    const double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
-    double lim = c2;
-    if constexpr (RAD) {
-      const double c = ri + cr[s];
-      lim = c * c;
-    }
-    out[m] = cj[s];
-    m += (rx * rx + ry * ry + rz * rz < lim) & (cj[s] != i);
-  }
-  return m;
-}
-
-// scan() over the slice [s, e) of the cell-sorted copies (sx, sy, sz, sr; sj the particle
-// indices), appending to out + m; returns the new count. The arrays hold 3 readable entries past
-// any slice (the last group of four is masked, not finished by a scalar loop); the output needs
-// room for 4 entries past its last kept one (compress4_store).
+// The neighbours of particle i (at xi, yi, zi) among the candidates [s, e) of the cell-sorted
+// copies (sx, sy, sz, sr; sj the particle indices): those with r^2 < (ri + sr)^2 (RAD, per-pair
+// radii) or r^2 < c2, other than i itself, appended to out + m; returns the new count.
+// Branch-free: every candidate is written, the count advances only for neighbours. The arrays
+// hold 3 readable entries past any slice (the last group of four is masked, not finished by a
+// scalar loop); the output needs room for 4 entries past its last kept one (compress4_store).
 template <bool RAD>
 std::uint64_t scan_slice(double xi, double yi, double zi, double ri, double c2, std::uint32_t i,
                          const double* sx, const double* sy, const double* sz, const double* sr,
                          const std::uint32_t* sj, std::uint64_t s, std::uint64_t e,
                          std::uint32_t* out, std::uint64_t m) {
 #if defined(__AVX2__)
-  // The same products and sums in the same order as scan(), so the same lists.
+  // The same products and sums in the same order as the scalar loop below, so the same lists.
   const auto& lut = compress4_table();
   const __m256d vx = _mm256_set1_pd(xi), vy = _mm256_set1_pd(yi), vz = _mm256_set1_pd(zi);
   const __m256d vr = _mm256_set1_pd(ri), vc2 = _mm256_set1_pd(c2);
@@ -279,7 +211,6 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
   }
   cell_start_.push_back(m);
 
-  const double c2 = cutoff * cutoff;
   const double L[3] = {box.on[0] ? box.length(0) : 0.0, box.on[1] ? box.length(1) : 0.0,
                        box.on[2] ? box.length(2) : 0.0};
   const bool per = box.any();
@@ -303,8 +234,9 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
 #pragma omp parallel
     {
       Arena& A = arenas_[std::size_t(omp_get_thread_num())];
-      // The candidates of a cell (the particles of its 27 neighbour cells, in list order),
-      // gathered once per cell into contiguous arrays that every particle of the cell scans.
+      // Periodic boxes: the candidates of a cell (the particles of its 27 neighbour cells, in list
+      // order, which wrap around the box), gathered once per cell into contiguous arrays that
+      // every particle of the cell scans with the minimum image.
       std::vector<double> cx, cy, cz, cr;
       std::vector<std::uint32_t> cj;
 #pragma omp for schedule(dynamic, 16)
@@ -346,22 +278,14 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
           std::uint32_t* out =
               A.take(nc, block_); // every candidate is written, the neighbours kept
           std::uint64_t m = 0;
-          if (per) {
-            for (std::uint64_t s = 0; s < nc; ++s) {
-              double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
-              if (L[0] > 0) rx -= L[0] * std::nearbyint(rx / L[0]);
-              if (L[1] > 0) ry -= L[1] * std::nearbyint(ry / L[1]);
-              if (L[2] > 0) rz -= L[2] * std::nearbyint(rz / L[2]);
-              const double c = radius ? ri + cr[s] : cutoff;
-              out[m] = cj[s];
-              m += (rx * rx + ry * ry + rz * rz < c * c) & (cj[s] != i);
-            }
-          } else if (radius) {
-            m = scan<true>(xi, yi, zi, ri, 0.0, i, cx.data(), cy.data(), cz.data(), cr.data(),
-                           cj.data(), nc, out);
-          } else {
-            m = scan<false>(xi, yi, zi, 0.0, c2, i, cx.data(), cy.data(), cz.data(), nullptr,
-                            cj.data(), nc, out);
+          for (std::uint64_t s = 0; s < nc; ++s) { // minimum image
+            double rx = xi - cx[s], ry = yi - cy[s], rz = zi - cz[s];
+            if (L[0] > 0) rx -= L[0] * std::nearbyint(rx / L[0]);
+            if (L[1] > 0) ry -= L[1] * std::nearbyint(ry / L[1]);
+            if (L[2] > 0) rz -= L[2] * std::nearbyint(rz / L[2]);
+            const double c = radius ? ri + cr[s] : cutoff;
+            out[m] = cj[s];
+            m += (rx * rx + ry * ry + rz * rz < c * c) & (cj[s] != i);
           }
           A.used += m;
           begin_[i] = out;
