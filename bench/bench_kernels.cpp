@@ -93,9 +93,9 @@ static void BM_ArtificialStress(benchmark::State& st) {
 BENCHMARK(BM_ArtificialStress);
 
 // The neighbour-list build of make bench (a)'s plate: a simple cubic lattice of 75 x 75 x 4
-// particles (spacing 0.4 mm, h = 1.005 spacing), each with the solver's list radius 1.15 h (the
-// support h plus half the skin 0.3 h), sorted by cell as the solver sorts them (the axis of most
-// layers slowest). Items: particles listed.
+// particles (spacing 0.4 mm, h = 1.005 spacing), each with the solver's list radius 1.15 h at its
+// starting skin (the support h plus half the skin 0.3 h), sorted by cell as the solver sorts them
+// (the axis of most layers slowest). Items: particles listed.
 static void BM_NeighbourBuild(benchmark::State& st) {
   const double dx = 4e-4, h = 1.005 * dx, rl = 1.15 * h;
   std::vector<double> x, y, z, r;

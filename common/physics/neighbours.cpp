@@ -310,17 +310,15 @@ void NeighbourGrid::build_slices(const void* frame, const double* x, const doubl
                                  const double* radius) {
   const CellFrame& f = *static_cast<const CellFrame*>(frame);
   const std::uint64_t m = order_.size();
-  constexpr std::uint64_t kSlack = 4; // readable entries past the last (scan_slice)
+  constexpr std::uint64_t kSlack = 4; // readable entries past the last (scan_slice masks them)
   sx_.resize(m + kSlack), sy_.resize(m + kSlack), sz_.resize(m + kSlack);
   sj_.resize(m + kSlack);
   if (radius) sr_.resize(m + kSlack);
 #pragma omp parallel for schedule(static)
-  for (std::uint64_t s = 0; s < m + kSlack; ++s) {
-    const std::uint32_t j = s < m ? order_[s] : order_.empty() ? 0 : order_[m - 1];
-    const bool real = s < m;
-    sx_[s] = real ? x[j] : 0.0, sy_[s] = real ? y[j] : 0.0, sz_[s] = real ? z[j] : 0.0;
-    sj_[s] = real ? j : 0;
-    if (radius) sr_[s] = real ? radius[j] : 0.0;
+  for (std::uint64_t s = 0; s < m; ++s) {
+    const std::uint32_t j = order_[s];
+    sx_[s] = x[j], sy_[s] = y[j], sz_[s] = z[j], sj_[s] = j;
+    if (radius) sr_[s] = radius[j];
   }
   const double c2 = cutoff * cutoff;
   // A cell is skipped when the squared distance from the particle to its box is at least this

@@ -868,8 +868,6 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     time_ = ps_.meta.time;
     step_ = ps_.meta.step;
     dt_ = A.at("solver.dt");
-    skin_ = A.at("solver.skin");
-    h_max_ = A.at("solver.h_max");
     if (A.count("solver.skin_tenths")) { // checkpoints before: the fixed skin 0.3 h
       const double v = A.at("solver.skin_tenths"), l = A.at("solver.last_build_step");
       if (!(v >= kSkinMin && v <= kSkinMax && v == std::floor(v)) ||
@@ -888,10 +886,12 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     }
     if (A.count("solver.cell_axes")) { // 100 a0 + 10 a1 + a2 (checkpoints before: z, y, x)
       const double v = A.at("solver.cell_axes");
-      const CellAxes ax{int(v) / 100 % 10, int(v) / 10 % 10, int(v) % 10};
+      const bool whole = v >= 0 && v < 1000 && v == std::floor(v); // before converting it
+      const int d = whole ? int(v) : 0;
+      const CellAxes ax{d / 100 % 10, d / 10 % 10, d % 10};
       CellAxes sorted = ax;
       std::sort(sorted.begin(), sorted.end());
-      if (!(v >= 0 && v < 1000 && v == std::floor(v)) || sorted != CellAxes{0, 1, 2}) {
+      if (!whole || sorted != CellAxes{0, 1, 2}) {
         std::ostringstream o;
         o << "checkpoint attribute solver.cell_axes = " << v
           << " is not an order of the axes 0, 1, 2 (e.g. 210)";
@@ -938,11 +938,6 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
       dom_lo_[a] = lo[a] - scene_.run.domain_margin;
       dom_hi_[a] = hi[a] + scene_.run.domain_margin;
     }
-    h_max_ = 0;
-    for (std::uint64_t i = 0; i < n; ++i)
-      h_max_ = std::max(h_max_, p_->h[i]);
-    h_max_ = comm_.max(h_max_);
-    skin_ = 0.1 * skin10_ * h_max_;
   }
 }
 
@@ -1142,8 +1137,6 @@ void Solver::rebuild() {
     rmax = std::max(rmax, p_->rl[i]);
   }
   hmax = comm_.max(hmax);
-  h_max_ = g * hmax;
-  skin_ = sk * hmax;
   const double cutoff = 2.0 * comm_.max(rmax);
   if (!axes_chosen_) choose_cell_axes(cutoff);
   if (comm_.distributed()) distribute(false);
@@ -1151,7 +1144,9 @@ void Solver::rebuild() {
   std::memcpy(p_->xr, p_->x, p_->n * sizeof(double));
   std::memcpy(p_->yr, p_->y, p_->n * sizeof(double));
   std::memcpy(p_->zr, p_->z, p_->n * sizeof(double));
-  update_dormancy();
+  // A dormant body wakes when another comes within the reach of one list lifetime: two list
+  // radii of the largest particle plus its skin once more for the motion before the next build.
+  update_dormancy(2.0 * g * hmax + 2.0 * sk * hmax);
   if (comm_.distributed()) make_ghosts(cutoff);
   make_mirrors(cutoff);
   grid_.build(p_->x, p_->y, p_->z, p_->nt, cutoff, box_, dom_lo_.data(),
@@ -1161,11 +1156,11 @@ void Solver::rebuild() {
 // The skin of the lists, once per list build: a thicker skin makes lists longer (more entries for
 // the force pass to drop, more memory) and lets them last more steps. Lists that last at most 4
 // steps (a fast projectile, debris) thicken it by 0.1 h, up to 0.6 h; lists that last 16 steps or
-// more thin it by 0.1 h, down to 0.3 h (a quiet plate keeps the shortest lists). make bench (a):
-// 0.6 h is 7-15 % faster than 0.3 h, 0.8 h no faster than 0.6 h (docs/performance.md). The rule
-// sees only the global step count, so every rank, thread count and restart (the checkpoint keeps
-// the skin and the step) takes the same skins at the same builds; builds within one step (start-up,
-// a body waking or retiring) leave it alone.
+// more thin it by 0.1 h, down to 0.3 h (a quiet plate keeps the shortest lists). The whole run of
+// make bench (a): 0.6 h 7-15 % faster than 0.3 h, 0.8 h no faster than 0.6 h (docs/performance.md).
+// The rule sees only the global step count, so every rank, thread count and restart (the checkpoint
+// keeps the skin and the step) takes the same skins at the same builds; builds within one step
+// (start-up, a body waking or retiring) leave it alone.
 int next_skin_tenths(int skin10, std::int64_t lasted) {
   if (lasted <= 4) return std::min(skin10 + 1, Solver::kSkinMax);
   if (lasted >= 16) return std::max(skin10 - 1, Solver::kSkinMin);
@@ -1872,10 +1867,8 @@ void Solver::store_restart_attrs() {
   ps_.meta.step = step_;
   A["solver.restart"] = 1;
   A["solver.dt"] = dt_;
-  A["solver.skin"] = skin_;
   A["solver.skin_tenths"] = skin10_;
   A["solver.last_build_step"] = double(last_build_step_);
-  A["solver.h_max"] = h_max_;
   A["solver.cutoff"] = grid_.cutoff();
   A["solver.cell_axes"] = 100 * grid_.axes()[0] + 10 * grid_.axes()[1] + grid_.axes()[2];
   double rm[4] = {double(removed_count_), removed_mass_, removed_ekin_, removed_eint_};
@@ -1901,7 +1894,7 @@ int Solver::dormant_bodies() const {
   return k;
 }
 
-void Solver::update_dormancy() {
+void Solver::update_dormancy(double reach) {
   const Ptrs& P = *p_;
   const std::size_t nb = ps_.meta.body_names.size();
   if (dormant_.size() != nb) dormant_.assign(nb, 0);
@@ -1910,8 +1903,7 @@ void Solver::update_dormancy() {
     any |= d != 0;
   skip_.assign(any ? P.n : 0, 0);
   if (!any) return;
-  // Boxes of the dormant bodies, grown by the reach of a list rebuild.
-  const double reach = 2.0 * h_max_ + 2.0 * skin_;
+  // Boxes of the dormant bodies, grown by `reach`.
   std::vector<std::array<double, 6>> box(nb, {1e300, 1e300, 1e300, -1e300, -1e300, -1e300});
   for (std::uint64_t i = 0; i < P.n; ++i) {
     const int b = P.body[i];

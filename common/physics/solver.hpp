@@ -126,7 +126,6 @@ private:
   std::vector<double> rho_floor_; ///< per material: physics.density_floor x rho0
   NeighbourGrid grid_;
   PeriodicBox box_;
-  double skin_ = 0, h_max_ = 0;
   int skin10_ = kSkinMin;
   std::int64_t last_build_step_ = -1; ///< the step of the last list build that adapted the skin
   void adapt_skin();
@@ -149,7 +148,7 @@ private:
   /// (for good) at the list rebuild where anything comes within cutoff + skin of their box.
   std::vector<std::uint8_t> dormant_;
   std::vector<std::uint8_t> skip_;
-  void update_dormancy();
+  void update_dormancy(double reach);
 
   // Domain decomposition (distributed.cpp). Regions are boxes from recursive coordinate
   // bisection; ghosts are copies of other ranks' particles within the list cutoff of this

@@ -2,7 +2,6 @@
 #pragma once
 #include "common/physics/solver.hpp"
 
-#include <atomic>
 #include <cstdint>
 
 namespace sph {

@@ -197,9 +197,9 @@ TEST(Neighbours, PerParticleRadiiListPairsWithinTheSumOfTheirRadii) {
 
 TEST(Neighbours, ListsAreInCellKeyOrderThenIdOrder) {
   // The documented order of a list (the solver's sums depend on it): by the neighbour's cell,
-  // the cells in key order for the chosen axis order (slowest first), then by id. Random points
-  // on a lattice-like cloud with per-particle radii, some particles without lists (ghosts), a
-  // non-default axis order and a fixed cell origin; expected order by brute force.
+  // the cells in key order for the chosen axis order (slowest first), then by id. Uniform random
+  // points in a box with per-particle radii, some particles without lists (ghosts), three axis
+  // orders and a fixed cell origin; the expected order by brute force.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0, 1);
   Pts p;
