@@ -1129,28 +1129,72 @@ void Solver::rebuild() {
   adapt_skin();
   const double g = scene_.physics.variable_h ? 1.1 : 1.0;
   const double sk = 0.1 * skin10_;
-  double hmax = 0, rmax = 0;
+  // Per-particle skins: a particle moving fast against the rest uses up its half skin fast, so
+  // its skin is sized for kSkinSteps steps at its present speed relative to the centre of the
+  // velocity box (needs_rebuild measures displacements from the centre of their box), within
+  // sk h .. kSkinCapTenths h. Particles at rest or in the common motion keep sk h. Along periodic
+  // axes the cells (list radii summed) must stay within a third of the box: the speed's part of
+  // the skin is held below that.
+  double cv[3];
+  velocity_box_centre(cv);
+  const double per_speed = 2.0 * kSkinSteps * dt_; // skin per m/s
+  const double cap = 0.1 * kSkinCapTenths;
+  double per_lim = std::numeric_limits<double>::infinity(); // rl_i at most this
+  for (int a = 0; a < 3; ++a)
+    if (box_.on[a]) per_lim = std::min(per_lim, (1.0 - 1e-9) * box_.length(a) / 6.0);
+  double rmax = 0, smax = 0;
   for (std::uint64_t i = 0; i < p_->n; ++i) {
     const double hi = p_->h[i];
-    p_->rl[i] = g * hi + 0.5 * (sk * hi);
-    hmax = std::max(hmax, hi);
+    double s = sk * hi;
+    if (per_speed > 0.0) {
+      const double ux = p_->vx[i] - cv[0], uy = p_->vy[i] - cv[1], uz = p_->vz[i] - cv[2];
+      const double sv = per_speed * std::sqrt(ux * ux + uy * uy + uz * uz);
+      s = std::max(s, std::min({sv, cap * hi, 2.0 * (per_lim - g * hi)}));
+    }
+    p_->rl[i] = g * hi + 0.5 * s;
+    smax = std::max(smax, s);
     rmax = std::max(rmax, p_->rl[i]);
   }
-  hmax = comm_.max(hmax);
-  const double cutoff = 2.0 * comm_.max(rmax);
+  rmax = comm_.max(rmax);
+  smax = comm_.max(smax);
+  const double cutoff = 2.0 * rmax;
   if (!axes_chosen_) choose_cell_axes(cutoff);
   if (comm_.distributed()) distribute(false);
   sort_owned(p_->x, p_->y, p_->z, cutoff);
   std::memcpy(p_->xr, p_->x, p_->n * sizeof(double));
   std::memcpy(p_->yr, p_->y, p_->n * sizeof(double));
   std::memcpy(p_->zr, p_->z, p_->n * sizeof(double));
-  // A dormant body wakes when another comes within the reach of one list lifetime: two list
-  // radii of the largest particle plus its skin once more for the motion before the next build.
-  update_dormancy(2.0 * g * hmax + 2.0 * sk * hmax);
+  // A dormant body wakes when another comes within the reach of one list lifetime: two of the
+  // largest list radii plus the largest skin once more for the motion before the next build.
+  update_dormancy(2.0 * rmax + smax);
   if (comm_.distributed()) make_ghosts(cutoff);
   make_mirrors(cutoff);
   grid_.build(p_->x, p_->y, p_->z, p_->nt, cutoff, box_, dom_lo_.data(),
               skip_.empty() ? nullptr : skip_.data(), p_->id, p_->n, p_->rl);
+}
+
+// The centre of the bounding box of the owned particles' velocities over all ranks, symmetrised
+// along the axes of symmetry planes as needs_rebuild's displacement box.
+void Solver::velocity_box_centre(double* cv) const {
+  const Ptrs& P = *p_;
+  double l0 = 1e300, l1 = 1e300, l2 = 1e300, h0 = -1e300, h1 = -1e300, h2 = -1e300;
+#pragma omp parallel for reduction(min : l0, l1, l2) reduction(max : h0, h1, h2)
+  for (std::uint64_t i = 0; i < P.n; ++i) {
+    l0 = std::min(l0, P.vx[i]), l1 = std::min(l1, P.vy[i]), l2 = std::min(l2, P.vz[i]);
+    h0 = std::max(h0, P.vx[i]), h1 = std::max(h1, P.vy[i]), h2 = std::max(h2, P.vz[i]);
+  }
+  double lo[3] = {l0, l1, l2}, hi[3] = {h0, h1, h2};
+  comm_.allreduce(lo, 3, Comm::Op::min);
+  comm_.allreduce(hi, 3, Comm::Op::max);
+  const int sm = scene_.run.symmetry_mask();
+  for (int a = 0; a < 3; ++a) {
+    if (!(lo[a] <= hi[a])) lo[a] = hi[a] = 0.0; // no particles
+    if (sm >> a & 1) {
+      const double m = std::max(std::abs(lo[a]), std::abs(hi[a]));
+      lo[a] = -m, hi[a] = m;
+    }
+    cv[a] = 0.5 * (lo[a] + hi[a]);
+  }
 }
 
 // The skin of the lists, once per list build: a thicker skin makes lists longer (more entries for

@@ -105,12 +105,16 @@ public:
   /// build to how long the lists lasted (next_skin_tenths), kept in checkpoints.
   double list_skin() const { return 0.1 * skin10_; }
   static constexpr int kSkinMin = 3, kSkinMax = 6;
+  /// Per-particle skins (rebuild): sized for kSkinSteps steps of the particle's speed relative to
+  /// the centre of the velocity box, up to kSkinCapTenths tenths of its h.
+  static constexpr int kSkinSteps = 8, kSkinCapTenths = 12;
 
 private:
   void setup_columns();
   void bind();
   void rebuild();
   bool needs_rebuild() const;
+  void velocity_box_centre(double* cv) const;
   void force_pass();
   void compute_dt();
   void prepare();

@@ -344,14 +344,16 @@ TEST(Solver, TheListSkinFollowsHowLongTheListsLasted) {
   EXPECT_EQ(next_skin_tenths(5, 15), 5);
   EXPECT_EQ(next_skin_tenths(5, 16), 4);
   EXPECT_EQ(next_skin_tenths(Solver::kSkinMin, 100), Solver::kSkinMin);
-  // In a run: a sphere at 11.7 km/s into a plate needs new lists every few steps, so the skin
-  // thickens; the lists' radii follow (rl = h + skin/2 without variable h). At 3.9 km/s the
-  // lists of the same set-up last 5 to 7 steps, and the skin stays.
+  // In a run: a sphere at 11.7 km/s into a plate needs new lists every few steps even with the
+  // skins sized to the speeds (FastParticlesGetSkinsForTheirSpeed), so the common skin
+  // thickens; every list radius follows (rl = h + s/2 without variable h, s from the common skin
+  // up to kSkinCapTenths h). At 3.9 km/s the lists of the same set-up last long enough, and the
+  // skin stays.
   Scene sc = parse_scene(base_scene("", "end_time = 1"), "t");
   Solver slow(sc, sphere_on_plate(2.5e-4));
   for (int k = 0; k < 60; ++k)
     slow.step();
-  EXPECT_GT(slow.list_rebuilds(), 8u);
+  EXPECT_GE(slow.list_rebuilds(), 4u);
   EXPECT_EQ(slow.list_skin(), 0.1 * Solver::kSkinMin);
   Solver a(sc, sphere_on_plate(2.5e-4, 3.0));
   EXPECT_EQ(a.list_skin(), 0.1 * Solver::kSkinMin);
@@ -362,8 +364,10 @@ TEST(Solver, TheListSkinFollowsHowLongTheListsLasted) {
   const ParticleStore& ps = a.particles();
   const double* h = ps.f64(col::h);
   const double* rl = ps.f64("rl");
-  for (std::uint64_t i = 0; i < ps.size(); ++i)
-    ASSERT_EQ(rl[i], h[i] + 0.5 * (skin * h[i])) << i;
+  for (std::uint64_t i = 0; i < ps.size(); ++i) {
+    ASSERT_GE(rl[i], h[i] + 0.5 * (skin * h[i])) << i;
+    ASSERT_LE(rl[i], h[i] + 0.5 * (0.1 * Solver::kSkinCapTenths * h[i])) << i;
+  }
   // A checkpoint's skin is validated (exit 2, not a skin outside the bounds).
   a.store_restart_attrs();
   for (auto [skin, last] : {std::pair{9.0, 1.0}, {2.0, 1.0}, {4.5, 1.0}, {4.0, 1e9}, {4.0, -3.0}}) {
@@ -372,6 +376,63 @@ TEST(Solver, TheListSkinFollowsHowLongTheListsLasted) {
     bad.meta.attrs["solver.last_build_step"] = last;
     EXPECT_THROW(Solver(sc, std::move(bad)), InputError) << skin << " " << last;
   }
+}
+
+TEST(Solver, FastParticlesGetSkinsForTheirSpeed) {
+  // Three bodies far apart along x, none reaching another: one at rest, two moving along z at
+  // +v and -v (so the centre of the velocity box is 0), v such that they move 1/20 of h per
+  // step. The moving ones get skins for kSkinSteps steps of their speed, 2 N v dt (0.8 h, under
+  // the cap), the one at rest keeps the common skin; lists then last about N steps (with the
+  // common 0.3 h alone they would last 3).
+  Scene sc = parse_scene(
+      base_scene("strength = false\nfailure = false\n", "end_time = 1\nquiet_skipping = false"),
+      "t");
+  const double dx = 2.5e-4, rho0 = library_material("Al2024-T3", "m").rho0;
+  const double c0 = 5328.0; // about the sound speed: only sets v, not the expectations
+  auto blocks = [&](double v) {
+    ParticleStore ps;
+    add_block(ps, {0, 0, 0}, {1e-3, 1e-3, 1e-3}, dx, rho0, {0, 0, 0}, 0, 0);
+    add_block(ps, {4e-3, 0, 0}, {5e-3, 1e-3, 1e-3}, dx, rho0, {0, 0, v}, 1, 0);
+    add_block(ps, {8e-3, 0, 0}, {9e-3, 1e-3, 1e-3}, dx, rho0, {0, 0, -v}, 1, 0);
+    ps.meta.body_names = {"a", "b"};
+    ps.meta.material_names = {"Al2024-T3"};
+    return ps;
+  };
+  Solver s(sc, blocks(0.45 * c0));
+  s.step(); // the first lists, at dt = 0: the common skin for all
+  std::uint64_t builds = s.list_rebuilds();
+  int k = 1;
+  while (s.list_rebuilds() == builds && k < 40)
+    s.step(), ++k;
+  ASSERT_GT(s.list_rebuilds(), builds) << "no list build in 40 steps";
+  // Just built, in this step (its dt); no forces act, so v is that of the build.
+  const ParticleStore& ps = s.particles();
+  const double* h = ps.f64(col::h);
+  const double* rl = ps.f64("rl");
+  const double* vz = ps.f64(col::vz);
+  const double dt = s.last_dt();
+  const double sk = s.list_skin(); // 0.4 h: the first lists lasted 3 steps
+  int moving = 0;
+  for (std::uint64_t i = 0; i < ps.size(); ++i) {
+    if (vz[i] == 0.0) {
+      ASSERT_EQ(rl[i], h[i] + 0.5 * (sk * h[i])) << i;
+    } else {
+      const double want = 2.0 * Solver::kSkinSteps * dt * std::abs(vz[i]);
+      ASSERT_GT(want, (sk + 0.2) * h[i]); // the case meant: well above the common skin, under
+                                          // the cap
+      ASSERT_LT(want, 0.1 * Solver::kSkinCapTenths * h[i]);
+      ASSERT_NEAR(rl[i], h[i] + 0.5 * want, 1e-12 * h[i]) << i;
+      ++moving;
+    }
+  }
+  EXPECT_GT(moving, 0);
+  // From then on the lists last about kSkinSteps steps.
+  builds = s.list_rebuilds();
+  for (int j = 0; j < 40; ++j)
+    s.step();
+  const std::uint64_t more = s.list_rebuilds() - builds;
+  EXPECT_GE(more, 40u / (Solver::kSkinSteps + 1));
+  EXPECT_LE(more, 40u / (Solver::kSkinSteps - 2));
 }
 
 TEST(Solver, ThreadCountDoesNotChangeResults) {
