@@ -95,6 +95,18 @@ inline double jc_yield(const StrengthParams& q, double eps_p, double eps_dot_p, 
   return Y > 0.0 ? Y : 0.0;
 }
 
+/// A lower bound of jc_yield(q, eps_p, 0, T) without pow: A (1 - T*) (capped at Y_max), which
+/// holds for B >= 0 and m >= 1 (T*^m <= T* on [0, 1]); with a margin for the rounding of pow and
+/// the products (1e-15 of T*, a 1e-12 part of the bound). -1 (no bound) for other parameters.
+/// A stress below it is elastic without the flow stress being evaluated.
+inline double jc_yield_floor(const StrengthParams& q, double T) {
+  if (!(q.B >= 0.0 && q.m >= 1.0 && q.A > 0.0)) return -1.0;
+  const double ts = homologous_temperature(T, q.T_room, q.T_melt);
+  double Y = q.A * (1.0 - ts - 1e-15) * (1.0 - 1e-12);
+  if (q.Y_max > 0.0 && Y > q.Y_max) Y = q.Y_max * (1.0 - 1e-12);
+  return Y;
+}
+
 /// Elastic-perfectly-plastic: Y = Y0, and 0 at or above melt (T* >= 1) when T_melt > T_room.
 inline double epp_yield(const StrengthParams& q, double T) {
   if (q.T_melt > q.T_room && T >= q.T_melt) return 0.0;
@@ -174,9 +186,12 @@ inline double radial_return(SymTensor3& S, double Y, double G) {
 inline double return_map(SymTensor3& S, const StrengthParams& q, double eps_p, double T, double G,
                          double dt, double rate_guess, double* rate) {
   *rate = 0.0;
-  const double K = yield_stress(q, eps_p, 0.0, T); // rate factor 1
   const double seq = von_mises(S);
-  if (!(seq > K)) return 0.0; // elastic (NaN-safe, as radial_return)
+  // Most particles are elastic: below a floor of the flow stress that needs no pow (the same
+  // outcome as the test below, which it only skips).
+  if (q.kind == StrengthKind::johnson_cook && seq < jc_yield_floor(q, T)) return 0.0;
+  const double K = yield_stress(q, eps_p, 0.0, T); // rate factor 1
+  if (!(seq > K)) return 0.0;                      // elastic (NaN-safe, as radial_return)
   const bool rated = q.kind == StrengthKind::johnson_cook && q.C > 0.0 && dt > 0.0 && G > 0.0 &&
                      K > 0.0 && !(q.Y_max > 0.0 && K >= q.Y_max);
   double d = 0.0;

@@ -128,6 +128,53 @@ TEST(Strength, JohnsonCookLimits) {
   EXPECT_DOUBLE_EQ(yield_stress(q, 5.0, 1e6, 293), 400e6);
 }
 
+TEST(Strength, TheElasticFloorNeverExceedsTheFlowStress) {
+  // jc_yield_floor lets return_map skip the flow stress for a stress below it: it must be below
+  // jc_yield(eps_p, 0, T) for every plastic strain and temperature (brute force, m >= 1 with
+  // the cap and without; close to melt, where 1 - T* is small, and at T* = 0 exactly, where
+  // the margin alone separates them for m = 1), and it offers nothing where it cannot hold.
+  StrengthParams q = al_jc();
+  int tight = 0;
+  for (double m : {1.0, 1.0000001, 1.34, 1.7, 4.0})
+    for (double ymax : {0.0, 300e6, 265e6, 100e6}) {
+      q.m = m, q.Y_max = ymax;
+      for (int it = 0; it <= 4000; ++it) {
+        const double T =
+            it < 4000 ? 250.0 + it * (800.0 - 250.0) / 4000.0 : std::nextafter(q.T_melt, 0.0);
+        for (double ep : {0.0, 1e-12, 1e-3, 0.3, 5.0}) {
+          const double fl = jc_yield_floor(q, T), Y = jc_yield(q, ep, 0.0, T);
+          ASSERT_LT(fl, Y == 0.0 ? 1e-300 : Y) << m << " " << ymax << " " << T << " " << ep;
+          tight += fl > 0.999 * Y;
+        }
+      }
+    }
+  EXPECT_GT(tight, 1000); // a floor that is also useful: close to Y for a virgin particle
+  for (double m : {0.99, 0.5}) {
+    q = al_jc(), q.m = m;
+    EXPECT_EQ(jc_yield_floor(q, 400.0), -1.0);
+  }
+  q = al_jc(), q.B = -1e6;
+  EXPECT_EQ(jc_yield_floor(q, 400.0), -1.0);
+  // return_map gives the same outcome whether the floor decides or the flow stress does: the
+  // elastic side of a stress just below and above the floor, and the plastic side.
+  q = al_jc();
+  for (double f : {0.5, 0.999999, 1.0, 1.000001, 1.5}) {
+    const double T = 500.0, Y = jc_yield(q, 0.0, 0.0, T);
+    const double fl = jc_yield_floor(q, T);
+    SymTensor3 S{0, 0, 0, f * fl / std::sqrt(3.0), 0, 0}; // von Mises f * fl
+    const SymTensor3 S0 = S;
+    double rate = -1;
+    const double d = return_map(S, q, 0.0, T, q.G, 1e-8, 0.0, &rate);
+    if (von_mises(S0) <= Y) {
+      EXPECT_EQ(d, 0.0) << f;
+      EXPECT_EQ(S.xy, S0.xy) << f;
+      EXPECT_EQ(rate, 0.0) << f;
+    } else {
+      EXPECT_GT(d, 0.0) << f;
+    }
+  }
+}
+
 TEST(Strength, ElasticPerfectlyPlastic) {
   StrengthParams q = al_jc();
   q.kind = StrengthKind::elastic_perfectly_plastic;
