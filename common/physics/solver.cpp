@@ -884,6 +884,18 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
       skin10_ = kSkinMin;
       last_build_step_ = step_;
     }
+    for (int a = 0; a < 3; ++a) { // the lists' reference motion (checkpoints before: none)
+      const std::string kv = std::string("solver.ref_v") + char('x' + a);
+      const std::string kd = std::string("solver.ref_d") + char('x' + a);
+      const double v = A.count(kv) ? A.at(kv) : 0.0, d = A.count(kd) ? A.at(kd) : 0.0;
+      if (!std::isfinite(v) || !std::isfinite(d)) {
+        std::ostringstream o;
+        o << "checkpoint attributes " << kv << " = " << v << ", " << kd << " = " << d
+          << ": not finite";
+        throw InputError(o.str());
+      }
+      ref_v_[a] = v, ref_d_[a] = d;
+    }
     if (A.count("solver.cell_axes")) { // 100 a0 + 10 a1 + a2 (checkpoints before: z, y, x)
       const double v = A.at("solver.cell_axes");
       const bool whole = v >= 0 && v < 1000 && v == std::floor(v); // before converting it
@@ -1129,14 +1141,15 @@ void Solver::rebuild() {
   adapt_skin();
   const double g = scene_.physics.variable_h ? 1.1 : 1.0;
   const double sk = 0.1 * skin10_;
-  // Per-particle skins: a particle moving fast against the rest uses up its half skin fast, so
-  // its skin is sized for kSkinSteps steps at its present speed relative to the centre of the
-  // velocity box (needs_rebuild measures displacements from the centre of their box), within
+  // Per-particle skins: a particle moving fast against the reference motion (the median
+  // velocity, reference_velocity; needs_rebuild measures displacements against it) uses up its
+  // half skin fast, so its skin is sized for kSkinSteps steps at that relative speed, within
   // sk h .. kSkinCapTenths h. Particles at rest or in the common motion keep sk h. Along periodic
   // axes the cells (list radii summed) must stay within a third of the box: the speed's part of
   // the skin is held below that.
-  double cv[3];
-  velocity_box_centre(cv);
+  reference_velocity(ref_v_.data());
+  ref_d_ = {0.0, 0.0, 0.0};
+  const double* cv = ref_v_.data();
   const double per_speed = 2.0 * kSkinSteps * dt_; // skin per m/s
   const double cap = 0.1 * kSkinCapTenths;
   double per_lim = std::numeric_limits<double>::infinity(); // rl_i at most this
@@ -1173,28 +1186,68 @@ void Solver::rebuild() {
               skip_.empty() ? nullptr : skip_.data(), p_->id, p_->n, p_->rl);
 }
 
-// The centre of the bounding box of the owned particles' velocities over all ranks, symmetrised
-// along the axes of symmetry planes as needs_rebuild's displacement box.
-void Solver::velocity_box_centre(double* cv) const {
+// The reference motion of the lists (docs/solver.md, Neighbours): per axis the median of the
+// velocities of all owned particles over all ranks, to a 1/1024 of their range (a histogram of
+// integer counts, so the same on any number of ranks and threads), 0 along the axes of symmetry
+// planes (the images reflect it). A target at rest makes it 0: the target keeps the short common
+// skin and a projectile gets a skin for its own speed.
+void Solver::reference_velocity(double* cv) const {
   const Ptrs& P = *p_;
-  double l0 = 1e300, l1 = 1e300, l2 = 1e300, h0 = -1e300, h1 = -1e300, h2 = -1e300;
-#pragma omp parallel for reduction(min : l0, l1, l2) reduction(max : h0, h1, h2)
-  for (std::uint64_t i = 0; i < P.n; ++i) {
-    l0 = std::min(l0, P.vx[i]), l1 = std::min(l1, P.vy[i]), l2 = std::min(l2, P.vz[i]);
-    h0 = std::max(h0, P.vx[i]), h1 = std::max(h1, P.vy[i]), h2 = std::max(h2, P.vz[i]);
+  const double* v[3] = {P.vx, P.vy, P.vz};
+  constexpr int kBins = 1024;
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    double l = std::numeric_limits<double>::infinity(), h = -l;
+#pragma omp parallel for reduction(min : l) reduction(max : h)
+    for (std::uint64_t i = 0; i < P.n; ++i)
+      l = std::min(l, v[a][i]), h = std::max(h, v[a][i]);
+    lo[a] = l, hi[a] = h;
   }
-  double lo[3] = {l0, l1, l2}, hi[3] = {h0, h1, h2};
   comm_.allreduce(lo, 3, Comm::Op::min);
   comm_.allreduce(hi, 3, Comm::Op::max);
   const int sm = scene_.run.symmetry_mask();
+  auto bin = [&](int a, double u) { // NaN to bin 0
+    const double f = std::floor((u - lo[a]) / ((hi[a] - lo[a]) / kBins));
+    return f >= kBins - 1 ? kBins - 1 : (f > 0 ? int(f) : 0);
+  };
+  std::vector<std::uint64_t> count(3 * kBins, 0);
   for (int a = 0; a < 3; ++a) {
-    if (!(lo[a] <= hi[a])) lo[a] = hi[a] = 0.0; // no particles
-    if (sm >> a & 1) {
-      const double m = std::max(std::abs(lo[a]), std::abs(hi[a]));
-      lo[a] = -m, hi[a] = m;
+    cv[a] = 0.0;
+    if ((sm >> a & 1) || !(lo[a] < hi[a]) || !std::isfinite(hi[a] - lo[a])) {
+      if (!(sm >> a & 1) && lo[a] == hi[a]) cv[a] = lo[a]; // all alike (or none: 0)
+      continue;
     }
-    cv[a] = 0.5 * (lo[a] + hi[a]);
+    std::uint64_t* c = count.data() + a * kBins;
+    for (std::uint64_t i = 0; i < P.n; ++i)
+      ++c[bin(a, v[a][i])];
   }
+  comm_.allreduce(count.data(), int(count.size()), Comm::Op::sum);
+  // The bin that holds the median, and the range of the velocities in it (exact: min and max),
+  // whose midpoint is taken (a body at rest holding the median gives 0 exactly).
+  const std::uint64_t total = n_global_;
+  int med[3] = {-1, -1, -1};
+  double blo[3], bhi[3];
+  for (int a = 0; a < 3; ++a) {
+    blo[a] = std::numeric_limits<double>::infinity(), bhi[a] = -blo[a];
+    if ((sm >> a & 1) || !(lo[a] < hi[a]) || !std::isfinite(hi[a] - lo[a])) continue;
+    const std::uint64_t* c = count.data() + a * kBins;
+    std::uint64_t sum = 0;
+    int b = 0;
+    for (; b < kBins - 1; ++b) {
+      sum += c[b];
+      if (2 * sum >= total) break;
+    }
+    med[a] = b;
+    double l = blo[a], h = bhi[a];
+#pragma omp parallel for reduction(min : l) reduction(max : h)
+    for (std::uint64_t i = 0; i < P.n; ++i)
+      if (bin(a, v[a][i]) == b) l = std::min(l, v[a][i]), h = std::max(h, v[a][i]);
+    blo[a] = l, bhi[a] = h;
+  }
+  comm_.allreduce(blo, 3, Comm::Op::min);
+  comm_.allreduce(bhi, 3, Comm::Op::max);
+  for (int a = 0; a < 3; ++a)
+    if (med[a] >= 0 && blo[a] <= bhi[a]) cv[a] = 0.5 * (blo[a] + bhi[a]);
 }
 
 // The skin of the lists, once per list build: a thicker skin makes lists longer (more entries for
@@ -1212,7 +1265,9 @@ int next_skin_tenths(int skin10, std::int64_t lasted) {
 }
 
 void Solver::adapt_skin() {
-  if (last_build_step_ >= 0 && step_ > last_build_step_)
+  // The start-up lists (step 0) are built before there is a step to size skins by speed, so how
+  // long they last says nothing about the skin.
+  if (last_build_step_ > 0 && step_ > last_build_step_)
     skin10_ = next_skin_tenths(skin10_, step_ - last_build_step_);
   last_build_step_ = step_;
 }
@@ -1271,35 +1326,13 @@ void Solver::sort_owned(const double* x, const double* y, const double* z, doubl
 // skin). A pair (i, j) needs to be listed when r < h_i + h_j (h as now); since the build r has
 // changed by at most |d_i - d_j|, d the displacements. If every particle has
 // h_i + |d_i - c| <= rl_i for one common vector c, every such pair was listed:
-// r_build <= r + |d_i - c| + |d_j - c| < rl_i + rl_j. Taking c as the centre of the bounding box
-// of the displacements (not 0) means that two bodies in uniform relative motion, such as a
-// projectile and its target, rebuild half as often as with c = 0. Mirror images (symmetry planes)
-// have the reflected displacements, so the box is symmetrised along reflected axes.
+// r_build <= r + |d_i - c| + |d_j - c| < rl_i + rl_j. c is the displacement of the reference
+// motion since the build (ref_v_ times the time drifted, ref_d_), the motion the skins were sized
+// against (rebuild): a target at rest uses up nothing of its skin, a projectile its own speed's.
+// Along the axes of symmetry planes c is 0, as the images' displacements are reflected.
 bool Solver::needs_rebuild() const {
   const Ptrs& P = *p_;
-  double lo[3], hi[3];
-  {
-    double l0 = 1e300, l1 = 1e300, l2 = 1e300, h0 = -1e300, h1 = -1e300, h2 = -1e300;
-#pragma omp parallel for reduction(min : l0, l1, l2) reduction(max : h0, h1, h2)
-    for (std::uint64_t i = 0; i < P.n; ++i) {
-      const double dx = P.x[i] - P.xr[i], dy = P.y[i] - P.yr[i], dz = P.z[i] - P.zr[i];
-      l0 = std::min(l0, dx), l1 = std::min(l1, dy), l2 = std::min(l2, dz);
-      h0 = std::max(h0, dx), h1 = std::max(h1, dy), h2 = std::max(h2, dz);
-    }
-    lo[0] = l0, lo[1] = l1, lo[2] = l2, hi[0] = h0, hi[1] = h1, hi[2] = h2;
-  }
-  const int sm = scene_.run.symmetry_mask();
-  double c[3];
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = comm_.min(lo[a]);
-    hi[a] = comm_.max(hi[a]);
-    if (!(lo[a] <= hi[a])) lo[a] = hi[a] = 0.0; // no particles
-    if (sm >> a & 1) {
-      const double m = std::max(std::abs(lo[a]), std::abs(hi[a]));
-      lo[a] = -m, hi[a] = m;
-    }
-    c[a] = 0.5 * (lo[a] + hi[a]);
-  }
+  const double c[3] = {ref_d_[0], ref_d_[1], ref_d_[2]};
   bool need = false;
 #pragma omp parallel for reduction(|| : need)
   for (std::uint64_t i = 0; i < P.n; ++i) {
@@ -1830,6 +1863,8 @@ void Solver::step() {
     R.y[i] += dt * uy;
     R.z[i] += dt * uz;
   }
+  for (int a = 0; a < 3; ++a)
+    ref_d_[a] += dt * ref_v_[a];
   if (needs_rebuild()) rebuild();
   force_pass();
   post_kick2(dt);
@@ -1912,6 +1947,10 @@ void Solver::store_restart_attrs() {
   A["solver.restart"] = 1;
   A["solver.dt"] = dt_;
   A["solver.skin_tenths"] = skin10_;
+  for (int a = 0; a < 3; ++a) {
+    A[std::string("solver.ref_v") + char('x' + a)] = ref_v_[a];
+    A[std::string("solver.ref_d") + char('x' + a)] = ref_d_[a];
+  }
   A["solver.last_build_step"] = double(last_build_step_);
   A["solver.cutoff"] = grid_.cutoff();
   A["solver.cell_axes"] = 100 * grid_.axes()[0] + 10 * grid_.axes()[1] + grid_.axes()[2];

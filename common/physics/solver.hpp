@@ -106,15 +106,19 @@ public:
   double list_skin() const { return 0.1 * skin10_; }
   static constexpr int kSkinMin = 3, kSkinMax = 6;
   /// Per-particle skins (rebuild): sized for kSkinSteps steps of the particle's speed relative to
-  /// the centre of the velocity box, up to kSkinCapTenths tenths of its h.
+  /// the lists' reference motion (the median velocity), up to kSkinCapTenths tenths of its h.
   static constexpr int kSkinSteps = 8, kSkinCapTenths = 12;
+  /// The lists' reference motion (m/s; the median velocity at the last build) and its
+  /// displacement since then (m): the skins are sized, and displacements measured, against it.
+  const std::array<double, 3>& list_reference_velocity() const { return ref_v_; }
+  const std::array<double, 3>& list_reference_displacement() const { return ref_d_; }
 
 private:
   void setup_columns();
   void bind();
   void rebuild();
   bool needs_rebuild() const;
-  void velocity_box_centre(double* cv) const;
+  void reference_velocity(double* cv) const;
   void force_pass();
   void compute_dt();
   void prepare();
@@ -132,6 +136,9 @@ private:
   PeriodicBox box_;
   int skin10_ = kSkinMin;
   std::int64_t last_build_step_ = -1; ///< the step of the last list build that adapted the skin
+  /// The lists' reference motion (reference_velocity, at the last build) and its displacement
+  /// since then: skins are sized, and displacements measured, against it (kept in checkpoints).
+  std::array<double, 3> ref_v_{}, ref_d_{};
   void adapt_skin();
   double time_ = 0, dt_ = 0;
   std::int64_t step_ = 0;

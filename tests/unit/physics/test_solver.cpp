@@ -168,6 +168,15 @@ ParticleStore sphere_on_plate(double dx, double speed_factor = 1.0) {
   ps.meta.material_names = {"Al2024-T3"};
   return ps;
 }
+
+// A 1 mm block of body "a" far from the rest (10 mm along x), flying off along x at 10 times
+// the sound speed: its skins reach the cap and its lists last 2-3 steps, so the common skin
+// thickens (nothing else is changed: it never comes near the other bodies).
+ParticleStore with_fast_block(ParticleStore ps, double dx) {
+  const double rho = library_material("Al2024-T3", "m").rho0;
+  add_block(ps, {10e-3, 0, 0}, {11e-3, 1e-3, 1e-3}, dx, rho, {53e3, 0, 0}, 0, 0);
+  return ps;
+}
 } // namespace
 
 TEST(Solver, EnergyAndMomentumConservedToRoundOffWithoutStrength) {
@@ -297,9 +306,9 @@ TEST(Solver, EnergyConservedWithStrengthAndFailure) {
 }
 
 TEST(Solver, RestartReproducesUninterruptedRunBitForBit) {
-  // (11.7 km/s, so that the list skin has thickened by the checkpoint)
+  // (with a fast block far away, so that the common list skin has thickened by the checkpoint)
   Scene sc = parse_scene(base_scene("strength = true\nfailure = true\n", "end_time = 1"), "t");
-  Solver a(sc, sphere_on_plate(2.5e-4, 3.0));
+  Solver a(sc, with_fast_block(sphere_on_plate(2.5e-4, 3.0), 2.5e-4));
   for (int k = 0; k < 30; ++k)
     a.step();
   a.store_restart_attrs();
@@ -311,6 +320,11 @@ TEST(Solver, RestartReproducesUninterruptedRunBitForBit) {
   EXPECT_EQ(b.cell_axes(), a.cell_axes());                 // checkpoint must have carried it
   EXPECT_GT(a.list_skin(), 0.1 * Solver::kSkinMin + 1e-9); // the impact thickened the skin, and
   EXPECT_EQ(b.list_skin(), a.list_skin());                 // the checkpoint carried it
+  // and the lists' reference motion (the plate's debris moves: not 0), as its displacement
+  EXPECT_NE(a.list_reference_velocity()[2], 0.0);
+  EXPECT_NE(a.list_reference_displacement()[2], 0.0);
+  EXPECT_EQ(b.list_reference_velocity(), a.list_reference_velocity());
+  EXPECT_EQ(b.list_reference_displacement(), a.list_reference_displacement());
   for (int k = 0; k < 40; ++k) {
     a.step();
     b.step();
@@ -344,18 +358,18 @@ TEST(Solver, TheListSkinFollowsHowLongTheListsLasted) {
   EXPECT_EQ(next_skin_tenths(5, 15), 5);
   EXPECT_EQ(next_skin_tenths(5, 16), 4);
   EXPECT_EQ(next_skin_tenths(Solver::kSkinMin, 100), Solver::kSkinMin);
-  // In a run: a sphere at 11.7 km/s into a plate needs new lists every few steps even with the
-  // skins sized to the speeds (FastParticlesGetSkinsForTheirSpeed), so the common skin
-  // thickens; every list radius follows (rl = h + s/2 without variable h, s from the common skin
-  // up to kSkinCapTenths h). At 3.9 km/s the lists of the same set-up last long enough, and the
-  // skin stays.
+  // In a run: a block flying at 10 times the sound speed needs new lists every 2-3 steps even
+  // with the skins sized to the speeds (FastParticlesGetSkinsForTheirSpeed: here they reach the
+  // cap), so the common skin thickens; every list radius follows (rl = h + s/2 without variable h,
+  // s from the common skin up to kSkinCapTenths h). The same set-up at rest builds no more lists
+  // after the start and keeps the shortest skin.
   Scene sc = parse_scene(base_scene("", "end_time = 1"), "t");
-  Solver slow(sc, sphere_on_plate(2.5e-4));
+  Solver rest(sc, sphere_on_plate(2.5e-4, 0.0));
   for (int k = 0; k < 60; ++k)
-    slow.step();
-  EXPECT_GE(slow.list_rebuilds(), 4u);
-  EXPECT_EQ(slow.list_skin(), 0.1 * Solver::kSkinMin);
-  Solver a(sc, sphere_on_plate(2.5e-4, 3.0));
+    rest.step();
+  EXPECT_LE(rest.list_rebuilds(), 2u); // the first, and the one that leaves dormant bodies out
+  EXPECT_EQ(rest.list_skin(), 0.1 * Solver::kSkinMin);
+  Solver a(sc, with_fast_block(sphere_on_plate(2.5e-4), 2.5e-4));
   EXPECT_EQ(a.list_skin(), 0.1 * Solver::kSkinMin);
   for (int k = 0; k < 60; ++k)
     a.step();
@@ -370,6 +384,11 @@ TEST(Solver, TheListSkinFollowsHowLongTheListsLasted) {
   }
   // A checkpoint's skin is validated (exit 2, not a skin outside the bounds).
   a.store_restart_attrs();
+  for (const char* k : {"solver.ref_vx", "solver.ref_dz"}) { // the reference motion: finite
+    ParticleStore bad = a.particles();
+    bad.meta.attrs[k] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(Solver(sc, std::move(bad)), InputError) << k;
+  }
   for (auto [skin, last] : {std::pair{9.0, 1.0}, {2.0, 1.0}, {4.5, 1.0}, {4.0, 1e9}, {4.0, -3.0}}) {
     ParticleStore bad = a.particles();
     bad.meta.attrs["solver.skin_tenths"] = skin;
@@ -380,10 +399,10 @@ TEST(Solver, TheListSkinFollowsHowLongTheListsLasted) {
 
 TEST(Solver, FastParticlesGetSkinsForTheirSpeed) {
   // Three bodies far apart along x, none reaching another: one at rest, two moving along z at
-  // +v and -v (so the centre of the velocity box is 0), v such that they move 1/20 of h per
-  // step. The moving ones get skins for kSkinSteps steps of their speed, 2 N v dt (0.8 h, under
-  // the cap), the one at rest keeps the common skin; lists then last about N steps (with the
-  // common 0.3 h alone they would last 3).
+  // +v and -v (so the median velocity, the lists' reference motion, is 0), v such that they
+  // move 1/20 of h per step. The moving ones get skins for kSkinSteps steps of their speed, 2 N v
+  // dt (0.8 h, under the cap), the one at rest keeps the common skin; lists then last about N steps
+  // (with the common 0.3 h alone they would last 3).
   Scene sc = parse_scene(
       base_scene("strength = false\nfailure = false\n", "end_time = 1\nquiet_skipping = false"),
       "t");
