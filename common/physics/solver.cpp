@@ -1134,19 +1134,17 @@ void Solver::rebuild() {
   remove_outside();
   n_global_ = comm_.sum(std::uint64_t(p_->n));
   if (n_global_ == 0) throw RuntimeFailure("every particle has left the domain");
-  // List radii: i lists j when r < rl_i + rl_j, rl = g h + s/2 with the skin s (adapt_skin; from
-  // 0.3 h) and g = 1.1 with variable h (room to grow), else 1: each pair's own support h_i + h_j
-  // plus the two half skins, so a body of fine spacing next to a coarse one gets short lists of
-  // its own (with equal h exactly the single cutoff 2 h + s). The cells are sized to the largest.
+  // List radii: i lists j when r < rl_i + rl_j, rl_i = g h_i + s_i/2 with g = 1.1 with variable h
+  // (room to grow), else 1: each pair's own support h_i + h_j plus the two half skins, so a body
+  // of fine spacing next to a coarse one gets short lists of its own. The cells are sized to the
+  // largest. The skin s_i is the common one (adapt_skin; from 0.3 h) or, for a particle moving
+  // fast against the reference motion (the median velocity, reference_velocity; needs_rebuild
+  // measures displacements against it), one sized for kSkinSteps steps at that relative speed,
+  // up to kSkinCapTenths h. Along periodic axes the cells (list radii summed) must stay within a
+  // third of the box: the speed's part of the skin is held below that.
   adapt_skin();
   const double g = scene_.physics.variable_h ? 1.1 : 1.0;
   const double sk = 0.1 * skin10_;
-  // Per-particle skins: a particle moving fast against the reference motion (the median
-  // velocity, reference_velocity; needs_rebuild measures displacements against it) uses up its
-  // half skin fast, so its skin is sized for kSkinSteps steps at that relative speed, within
-  // sk h .. kSkinCapTenths h. Particles at rest or in the common motion keep sk h. Along periodic
-  // axes the cells (list radii summed) must stay within a third of the box: the speed's part of
-  // the skin is held below that.
   reference_velocity(ref_v_.data());
   ref_d_ = {0.0, 0.0, 0.0};
   const double* cv = ref_v_.data();
@@ -1196,48 +1194,52 @@ void Solver::reference_velocity(double* cv) const {
   const double* v[3] = {P.vx, P.vy, P.vz};
   constexpr int kBins = 1024;
   double lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) {
-    double l = std::numeric_limits<double>::infinity(), h = -l;
-#pragma omp parallel for reduction(min : l) reduction(max : h)
-    for (std::uint64_t i = 0; i < P.n; ++i)
-      l = std::min(l, v[a][i]), h = std::max(h, v[a][i]);
-    lo[a] = l, hi[a] = h;
+  {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double l0 = inf, l1 = inf, l2 = inf, h0 = -inf, h1 = -inf, h2 = -inf;
+#pragma omp parallel for reduction(min : l0, l1, l2) reduction(max : h0, h1, h2)
+    for (std::uint64_t i = 0; i < P.n; ++i) {
+      l0 = std::min(l0, P.vx[i]), l1 = std::min(l1, P.vy[i]), l2 = std::min(l2, P.vz[i]);
+      h0 = std::max(h0, P.vx[i]), h1 = std::max(h1, P.vy[i]), h2 = std::max(h2, P.vz[i]);
+    }
+    lo[0] = l0, lo[1] = l1, lo[2] = l2, hi[0] = h0, hi[1] = h1, hi[2] = h2;
   }
   comm_.allreduce(lo, 3, Comm::Op::min);
   comm_.allreduce(hi, 3, Comm::Op::max);
+  // Axes that need the histogram: not a symmetry axis (0 there), a finite spread of velocities
+  // (all alike: that velocity; no particles anywhere: 0).
   const int sm = scene_.run.symmetry_mask();
+  bool spread[3];
+  for (int a = 0; a < 3; ++a) {
+    spread[a] = !(sm >> a & 1) && lo[a] < hi[a] && std::isfinite(hi[a] - lo[a]);
+    cv[a] = !(sm >> a & 1) && lo[a] == hi[a] ? lo[a] : 0.0;
+  }
   auto bin = [&](int a, double u) { // NaN to bin 0
     const double f = std::floor((u - lo[a]) / ((hi[a] - lo[a]) / kBins));
     return f >= kBins - 1 ? kBins - 1 : (f > 0 ? int(f) : 0);
   };
   std::vector<std::uint64_t> count(3 * kBins, 0);
   for (int a = 0; a < 3; ++a) {
-    cv[a] = 0.0;
-    if ((sm >> a & 1) || !(lo[a] < hi[a]) || !std::isfinite(hi[a] - lo[a])) {
-      if (!(sm >> a & 1) && lo[a] == hi[a]) cv[a] = lo[a]; // all alike (or none: 0)
-      continue;
-    }
+    if (!spread[a]) continue;
     std::uint64_t* c = count.data() + a * kBins;
+#pragma omp parallel for reduction(+ : c[:kBins])
     for (std::uint64_t i = 0; i < P.n; ++i)
       ++c[bin(a, v[a][i])];
   }
   comm_.allreduce(count.data(), int(count.size()), Comm::Op::sum);
   // The bin that holds the median, and the range of the velocities in it (exact: min and max),
   // whose midpoint is taken (a body at rest holding the median gives 0 exactly).
-  const std::uint64_t total = n_global_;
-  int med[3] = {-1, -1, -1};
   double blo[3], bhi[3];
   for (int a = 0; a < 3; ++a) {
     blo[a] = std::numeric_limits<double>::infinity(), bhi[a] = -blo[a];
-    if ((sm >> a & 1) || !(lo[a] < hi[a]) || !std::isfinite(hi[a] - lo[a])) continue;
+    if (!spread[a]) continue;
     const std::uint64_t* c = count.data() + a * kBins;
     std::uint64_t sum = 0;
     int b = 0;
     for (; b < kBins - 1; ++b) {
       sum += c[b];
-      if (2 * sum >= total) break;
+      if (2 * sum >= n_global_) break;
     }
-    med[a] = b;
     double l = blo[a], h = bhi[a];
 #pragma omp parallel for reduction(min : l) reduction(max : h)
     for (std::uint64_t i = 0; i < P.n; ++i)
@@ -1247,14 +1249,15 @@ void Solver::reference_velocity(double* cv) const {
   comm_.allreduce(blo, 3, Comm::Op::min);
   comm_.allreduce(bhi, 3, Comm::Op::max);
   for (int a = 0; a < 3; ++a)
-    if (med[a] >= 0 && blo[a] <= bhi[a]) cv[a] = 0.5 * (blo[a] + bhi[a]);
+    if (spread[a] && blo[a] <= bhi[a]) cv[a] = 0.5 * (blo[a] + bhi[a]);
 }
 
-// The skin of the lists, once per list build: a thicker skin makes lists longer (more entries for
-// the force pass to drop, more memory) and lets them last more steps. Lists that last at most 4
-// steps (a fast projectile, debris) thicken it by 0.1 h, up to 0.6 h; lists that last 16 steps or
-// more thin it by 0.1 h, down to 0.3 h (a quiet plate keeps the shortest lists). The whole run of
-// make bench (a): 0.6 h 7-15 % faster than 0.3 h, 0.8 h no faster than 0.6 h (docs/performance.md).
+// The common skin of the lists, once per list build: a thicker skin makes lists longer (more
+// entries for the force pass to drop, more memory) and lets them last more steps. Lists that last
+// at most 4 steps thicken it by 0.1 h, up to 0.6 h; lists that last 16 steps or more thin it by
+// 0.1 h, down to 0.3 h (a quiet plate keeps the shortest lists). Since the skins sized by speed
+// (rebuild) a fast projectile no longer needs it (make bench (a) keeps 0.3 h at every build); it
+// guards speeds at the cap and hard accelerations just after a build (docs/solver.md).
 // The rule sees only the global step count, so every rank, thread count and restart (the checkpoint
 // keeps the skin and the step) takes the same skins at the same builds; builds within one step
 // (start-up, a body waking or retiring) leave it alone.
@@ -1332,7 +1335,7 @@ void Solver::sort_owned(const double* x, const double* y, const double* z, doubl
 // Along the axes of symmetry planes c is 0, as the images' displacements are reflected.
 bool Solver::needs_rebuild() const {
   const Ptrs& P = *p_;
-  const double c[3] = {ref_d_[0], ref_d_[1], ref_d_[2]};
+  const double* c = ref_d_.data();
   bool need = false;
 #pragma omp parallel for reduction(|| : need)
   for (std::uint64_t i = 0; i < P.n; ++i) {

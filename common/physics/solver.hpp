@@ -101,8 +101,9 @@ public:
   std::uint64_t pair_evaluations() const { return pair_evals_; }
   /// Neighbour-list builds in this process so far.
   std::uint64_t list_rebuilds() const { return rebuilds_; }
-  /// The list skin now, in smoothing lengths: from kSkinMin tenths of h, adapted at each list
-  /// build to how long the lists lasted (next_skin_tenths), kept in checkpoints.
+  /// The common list skin now, in smoothing lengths (a particle moving fast against the reference
+  /// motion gets a thicker one of its own, rebuild): from kSkinMin tenths of h, adapted at each
+  /// list build to how long the lists lasted (next_skin_tenths), kept in checkpoints.
   double list_skin() const { return 0.1 * skin10_; }
   static constexpr int kSkinMin = 3, kSkinMax = 6;
   /// Per-particle skins (rebuild): sized for kSkinSteps steps of the particle's speed relative to

@@ -187,8 +187,8 @@ inline double return_map(SymTensor3& S, const StrengthParams& q, double eps_p, d
                          double dt, double rate_guess, double* rate) {
   *rate = 0.0;
   const double seq = von_mises(S);
-  // Most particles are elastic: below a floor of the flow stress that needs no pow (the same
-  // outcome as the test below, which it only skips).
+  // Below a floor of the flow stress that needs no pow a particle is elastic (the same outcome
+  // as the test below, which it only skips).
   if (q.kind == StrengthKind::johnson_cook && seq < jc_yield_floor(q, T)) return 0.0;
   const double K = yield_stress(q, eps_p, 0.0, T); // rate factor 1
   if (!(seq > K)) return 0.0;                      // elastic (NaN-safe, as radial_return)

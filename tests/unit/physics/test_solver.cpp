@@ -170,8 +170,9 @@ ParticleStore sphere_on_plate(double dx, double speed_factor = 1.0) {
 }
 
 // A 1 mm block of body "a" far from the rest (10 mm along x), flying off along x at 10 times
-// the sound speed: its skins reach the cap and its lists last 2-3 steps, so the common skin
-// thickens (nothing else is changed: it never comes near the other bodies).
+// the sound speed: its skins reach the cap and its lists last at most 4 steps (0.6 h of room at
+// about 0.25 h per step), so the common skin thickens (nothing else is changed: it never comes
+// near the other bodies).
 ParticleStore with_fast_block(ParticleStore ps, double dx) {
   const double rho = library_material("Al2024-T3", "m").rho0;
   add_block(ps, {10e-3, 0, 0}, {11e-3, 1e-3, 1e-3}, dx, rho, {53e3, 0, 0}, 0, 0);
@@ -358,7 +359,7 @@ TEST(Solver, TheListSkinFollowsHowLongTheListsLasted) {
   EXPECT_EQ(next_skin_tenths(5, 15), 5);
   EXPECT_EQ(next_skin_tenths(5, 16), 4);
   EXPECT_EQ(next_skin_tenths(Solver::kSkinMin, 100), Solver::kSkinMin);
-  // In a run: a block flying at 10 times the sound speed needs new lists every 2-3 steps even
+  // In a run: a block flying at 10 times the sound speed needs new lists every few steps even
   // with the skins sized to the speeds (FastParticlesGetSkinsForTheirSpeed: here they reach the
   // cap), so the common skin thickens; every list radius follows (rl = h + s/2 without variable h,
   // s from the common skin up to kSkinCapTenths h). The same set-up at rest builds no more lists
@@ -402,7 +403,7 @@ TEST(Solver, FastParticlesGetSkinsForTheirSpeed) {
   // +v and -v (so the median velocity, the lists' reference motion, is 0), v such that they
   // move 1/20 of h per step. The moving ones get skins for kSkinSteps steps of their speed, 2 N v
   // dt (0.8 h, under the cap), the one at rest keeps the common skin; lists then last about N steps
-  // (with the common 0.3 h alone they would last 3).
+  // (with the common 0.3 h alone they would last about 3, 0.15 h / 0.05 h).
   Scene sc = parse_scene(
       base_scene("strength = false\nfailure = false\n", "end_time = 1\nquiet_skipping = false"),
       "t");
