@@ -319,18 +319,20 @@ void Solver::refresh_ghosts(int round) {
   auto d = [&](double* p) {
     if (p) f.push_back({reinterpret_cast<char*>(p), sizeof(double)});
   };
-  if (round == 1) { // what the activity test and the pair loops read of a neighbour's state
-    for (double* p : {P.x, P.y, P.z, P.vx, P.vy, P.vz, P.vpx, P.vpy, P.vpz, P.hp, P.rhop})
+  // Whole packed rows (solver_ptrs.hpp) as one field each.
+  auto rows = [&](auto& v) {
+    if (!v.empty()) f.push_back({reinterpret_cast<char*>(v.data()), sizeof(v[0])});
+  };
+  if (round == 1) { // what the activity test reads of a neighbour's state
+    for (double* p : {P.x, P.y, P.z, P.vx, P.vy, P.vz})
       d(p);
     f.push_back({reinterpret_cast<char*>(P.disturbed), 1});
-  } else if (round == 2) { // the equation of state's and the stress's pair-term fields
-    d(P.cs), d(P.Pr);
-    for (int c = 0; c < 6; ++c)
-      d(P.Sp[c]), d(P.R[c]);
-    d(P.wdp);
-  } else { // accelerations, new and old, for the compatible energy sums
-    for (double* p : {P.ax, P.ay, P.az, P.aox, P.aoy, P.aoz})
-      d(p);
+  } else if (round == 2) { // the pair loops' packed rows (prepare), and p for pressure pairs
+    rows(pk_);
+    if (P.qs) rows(pks_);
+    d(P.p);
+  } else { // the packed accelerations, new and previous, for the compatible energy sums
+    rows(pka_);
   }
   std::size_t row = 0;
   for (const Field& x : f)

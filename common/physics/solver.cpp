@@ -69,6 +69,7 @@ struct PairConsts {
   const std::uint8_t* pressure_only; // [nb*nb]
   int nb;
   const double* bulk; ///< per material: rho0 c0^2 (Pa), the contact stiffness of pressure pairs
+  double h2;          ///< half the step: the predicted stress is S + h2 dS (Solver::prepare)
 };
 
 // The artificial stress factor f^n (artificial_stress_factor): ASM 1 for an integer n in [0, 16]
@@ -105,7 +106,10 @@ template <bool STR, int ASM, bool PER, bool IFC> struct PairTerm {
     if constexpr (IFC) {
       const int bi = P.body[i], bj = P.body[j];
       if (bi != bj && K.pressure_only[bi * K.nb + bj]) {
-        const double iso = -(std::max(P.Pr[i], 0.0) + std::max(P.Pr[j], 0.0) + Pi);
+        // p/rho^2 as Solver::prepare forms it for the bracket (the same operations)
+        const double pri = P.p[i] * (1.0 / (qi.rho * qi.rho));
+        const double prj = P.p[j] * (1.0 / (qj.rho * qj.rho));
+        const double iso = -(std::max(pri, 0.0) + std::max(prj, 0.0) + Pi);
         tx = iso * gx;
         ty = iso * gy;
         tz = iso * gz;
@@ -419,6 +423,9 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
       }
       const PairIn& qi = Q[i];
       const double hi = qi.h, rhoi = qi.rho;
+      // As Solver::prepare decides which particles' state it advances to the prediction.
+      const bool moving = STR && K.h2 > 0.0 &&
+                          (P.disturbed[i] || P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0);
       const std::uint32_t np = compact_list<PER, pad>(Q, K, lst[i], cnt[i], qi, dummy, jl,
                                                       P.smask ? P.smask + P.smask_off[i] : nullptr);
       const std::uint32_t* J = jl.data();
@@ -569,7 +576,11 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
                          {Lc[1][0], Lc[1][1], Lc[1][2]},
                          {Lc[2][0], Lc[2][1], Lc[2][2]}}};
         const double G = P.failed && P.failed[i] ? 0.0 : shear_modulus(mp.strength, P.T[i]);
-        SymTensor3 S{P.Sp[0][i], P.Sp[1][i], P.Sp[2][i], P.Sp[3][i], P.Sp[4][i], P.Sp[5][i]};
+        // The predicted deviatoric stress, as Solver::prepare forms it (before dS is replaced).
+        double Sc[6];
+        for (int c = 0; c < 6; ++c)
+          Sc[c] = moving ? P.S[c][i] + K.h2 * P.dS[c][i] : P.S[c][i];
+        SymTensor3 S{Sc[0], Sc[1], Sc[2], Sc[3], Sc[4], Sc[5]};
         SymTensor3 d;
         if (G > 0.0) d = jaumann_rate(L, S, G);
         P.dS[0][i] = d.xx;
@@ -983,8 +994,9 @@ void Solver::setup_columns() {
     f64(col::eps_p, kPersist, "1");
     for (int c = 0; c < 6; ++c)
       f64(kdS[c], kCheckpoint, "Pa/s");
-    for (int c = 0; c < 6; ++c)
-      f64(kSp[c], kScratch, "Pa");
+    if (scene_.run.any_wall_friction())
+      for (int c = 0; c < 6; ++c)
+        f64(kSp[c], kScratch, "Pa");
     f64("edot", kCheckpoint, "1/s");
     f64("cl", kCheckpoint, "m/s");
   }
@@ -1005,14 +1017,6 @@ void Solver::setup_columns() {
   ps_.add("disturbed", ColumnType::u8, kCheckpoint, "1");
   ps_.add("active", ColumnType::u8, kScratch, "1");
   ps_.add("lone", ColumnType::u8, kCheckpoint, "1"); // no neighbour within the kernel support
-  for (const char* c : {"vpx", "vpy", "vpz"})
-    f64(c, kScratch, "m/s");
-  f64("rhop", kScratch, "kg/m^3");
-  f64("ep", kScratch, "J/kg");
-  f64("hp", kScratch, "m");
-  f64("Pr", kScratch, "m^5/kg/s^2");
-  for (const char* c : {"aox", "aoy", "aoz"})
-    f64(c, kScratch, "m/s^2");
   f64("B", kScratch, "W/kg");
   f64("Dd", kScratch, "W/kg/s");
   if (scene_.physics.variable_h) {
@@ -1050,7 +1054,7 @@ void Solver::bind() {
     for (int c = 0; c < 6; ++c) {
       P.S[c] = ps_.f64(kS[c]);
       P.dS[c] = ps_.f64(kdS[c]);
-      P.Sp[c] = ps_.f64(kSp[c]);
+      P.Sp[c] = ps_.has(kSp[c]) ? ps_.f64(kSp[c]) : nullptr;
     }
     P.eps_p = ps_.f64(col::eps_p);
     P.edot = ps_.f64("edot");
@@ -1066,9 +1070,6 @@ void Solver::bind() {
   P.mumax = ps_.f64("mumax");
   P.rl = ps_.f64("rl");
   P.disturbed = ps_.u8("disturbed"), P.active = ps_.u8("active"), P.lone = ps_.u8("lone");
-  P.vpx = ps_.f64("vpx"), P.vpy = ps_.f64("vpy"), P.vpz = ps_.f64("vpz");
-  P.rhop = ps_.f64("rhop"), P.ep = ps_.f64("ep"), P.hp = ps_.f64("hp"), P.Pr = ps_.f64("Pr");
-  P.aox = ps_.f64("aox"), P.aoy = ps_.f64("aoy"), P.aoz = ps_.f64("aoz");
   P.B = ps_.f64("B"), P.Dd = ps_.f64("Dd");
   if (scene_.physics.variable_h) P.dh = ps_.f64("dh"), P.h0 = ps_.f64("h0");
   if (scene_.physics.xsph) P.xsx = ps_.f64("xsx"), P.xsy = ps_.f64("xsy"), P.xsz = ps_.f64("xsz");
@@ -1333,15 +1334,21 @@ void Solver::sort_owned(const double* x, const double* y, const double* z, doubl
 // motion since the build (ref_v_ times the time drifted, ref_d_), the motion the skins were sized
 // against (rebuild): a target at rest uses up nothing of its skin, a projectile its own speed's.
 // Along the axes of symmetry planes c is 0, as the images' displacements are reflected.
-bool Solver::needs_rebuild() const {
+bool Solver::needs_rebuild(double dt) const {
   const Ptrs& P = *p_;
   const double* c = ref_d_.data();
+  const bool vh = scene_.physics.variable_h;
+  const double hlo = scene_.physics.h_min_factor, hhi = scene_.physics.h_max_factor;
+  const double h2 = 0.5 * dt;
   bool need = false;
 #pragma omp parallel for reduction(|| : need)
   for (std::uint64_t i = 0; i < P.n; ++i) {
     const double dx = P.x[i] - P.xr[i] - c[0], dy = P.y[i] - P.yr[i] - c[1],
                  dz = P.z[i] - P.zr[i] - c[2];
-    const double room = P.rl[i] - P.hp[i]; // what is left of the half skin
+    double hp = P.h[i]; // the h of the coming force pass (prepare)
+    if (vh && (P.disturbed[i] || P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0))
+      hp = std::clamp(hp + h2 * P.dh[i], hlo * P.h0[i], hhi * P.h0[i]);
+    const double room = P.rl[i] - hp; // what is left of the half skin
     if (!(room > 0.0) || dx * dx + dy * dy + dz * dz > room * room) need = true;
   }
   return comm_.any(need);
@@ -1359,70 +1366,146 @@ bool Solver::needs_rebuild() const {
   throw RuntimeFailure(o.str());
 }
 
-void Solver::prepare() {
+void Solver::prepare(double dt) {
   // A private copy per thread (firstprivate): stores through the columns cannot change it, so
   // the column pointers stay in registers (the same in the other per-particle loops).
   const Ptrs P = *p_;
   const bool str = scene_.physics.strength;
   const bool fail = scene_.physics.failure;
+  const bool vh = scene_.physics.variable_h;
   const bool as = scene_.physics.artificial_stress.has_value();
   const double eps_a = as ? scene_.physics.artificial_stress->epsilon : 0.0;
+  const double hlo = scene_.physics.h_min_factor, hhi = scene_.physics.h_max_factor;
+  const double h2 = 0.5 * dt;
+  const bool kick = dt > 0.0;
   std::int64_t bad = -1;
   int bad_status = 0;
+  double bad_rho = 0, bad_e = 0;
   // A particle not evaluated this step has never been disturbed (the flag is sticky): its state
-  // and so everything below is what the first call computed, which the scratch columns hold.
+  // and so everything below is what the first call computed (p, cs and T are kept in columns, R
+  // and W(dp) with artificial stress in scratch columns).
   const bool all = !prepared_;
   prepared_ = true;
+  const std::uint64_t nt = P.nt;
+  if (pk_.size() < nt + 1) pk_.resize(nt + 1);
+  PairIn* const q = pk_.data();
+  // The dummy row that pads neighbour lists (compact_list): far from everything, at rest,
+  // massless, unstressed.
+  q[nt] = PairIn{};
+  q[nt].x = q[nt].y = q[nt].z = 1e30;
+  q[nt].h = 1.0;
+  q[nt].rho = 1.0;
+  AccIn* qa = nullptr;
+  if (compatible_) {
+    if (pka_.size() < nt + 1) pka_.resize(nt + 1);
+    qa = pka_.data();
+    qa[nt] = AccIn{}; // the dummy row (massless in PairIn)
+  }
+  AsIn* qs = nullptr;
+  if (as) { // the dummy row brings f = 0 (W = 0 far away) and R = 0
+    if (pks_.size() < nt + 1) pks_.resize(nt + 1);
+    qs = pks_.data();
+    qs[nt] = AsIn{};
+    qs[nt].wdp = 1.0;
+  }
 #pragma omp parallel for schedule(static) firstprivate(P)
   for (std::uint64_t i = 0; i < P.n; ++i) {
-    if (!all && !P.active[i]) continue;
-    const MaterialParams& mp = mats_[P.mat[i]];
-    if (P.active[i]) {
-      double p, c2;
-      EosStatus st = eos_evaluate(mp.eos, P.rhop[i], P.ep[i], p, c2);
-      if (st != EosStatus::ok) {
-#pragma omp critical(sph_eos_bad)
-        if (bad < 0 || std::int64_t(i) < bad) bad = std::int64_t(i), bad_status = int(st);
-        continue;
-      }
-      P.T[i] = temperature(P.ep[i], mp.strength.cv, mp.strength.T_room);
-      if (fail) {
-        if (tensile_failure(mp.failure, p)) P.failed[i] = 1;
-        if (P.failed[i]) p = failed_pressure(p);
-      }
-      P.p[i] = p;
-      P.cs[i] = std::sqrt(c2);
-      if (str) {
-        const double G = (fail && P.failed[i]) ? 0.0 : shear_modulus(mp.strength, P.T[i]);
-        P.cl[i] = std::sqrt(longitudinal_c2(c2, G, P.rhop[i]));
-      }
-    }
-    const double ir2 = 1.0 / (P.rhop[i] * P.rhop[i]);
-    P.Pr[i] = P.p[i] * ir2;
-    if (str) {
-      if (fail && P.failed[i])
+    // The predicted state at the force evaluation: the half-kicked state (step) advanced by the
+    // other half kick with the same rates, for the particles that have any.
+    const bool moving =
+        kick && (P.disturbed[i] || P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0);
+    double vpx = P.vx[i], vpy = P.vy[i], vpz = P.vz[i], ep = P.e[i], rhop = P.rho[i];
+    double hp = P.h[i];
+    double Sp[6] = {0, 0, 0, 0, 0, 0};
+    if (str)
+      for (int c = 0; c < 6; ++c)
+        Sp[c] = P.S[c][i];
+    if (moving) {
+      vpx += h2 * P.ax[i];
+      vpy += h2 * P.ay[i];
+      vpz += h2 * P.az[i];
+      ep += h2 * P.erate[i];
+      rhop = std::max(rhop + h2 * P.drho[i], rho_floor_[P.mat[i]]);
+      if (vh) hp = std::clamp(hp + h2 * P.dh[i], hlo * P.h0[i], hhi * P.h0[i]);
+      if (str)
         for (int c = 0; c < 6; ++c)
-          P.Sp[c][i] = 0.0;
+          Sp[c] += h2 * P.dS[c][i];
     }
-    if (as) {
-      SymTensor3 S;
-      if (str) S = {P.Sp[0][i], P.Sp[1][i], P.Sp[2][i], P.Sp[3][i], P.Sp[4][i], P.Sp[5][i]};
-      SymTensor3 R = artificial_stress(total_stress(P.p[i], S), P.rhop[i], eps_a);
-      P.R[0][i] = R.xx, P.R[1][i] = R.yy, P.R[2][i] = R.zz;
-      P.R[3][i] = R.xy, P.R[4][i] = R.xz, P.R[5][i] = R.yz;
-      P.wdp[i] = W(P.sp[i], P.hp[i]);
+    const double ir2 = 1.0 / (rhop * rhop);
+    if (all || P.active[i]) {
+      const MaterialParams& mp = mats_[P.mat[i]];
+      if (P.active[i]) {
+        double p, c2;
+        EosStatus st = eos_evaluate(mp.eos, rhop, ep, p, c2);
+        if (st != EosStatus::ok) {
+#pragma omp critical(sph_eos_bad)
+          if (bad < 0 || std::int64_t(i) < bad)
+            bad = std::int64_t(i), bad_status = int(st), bad_rho = rhop, bad_e = ep;
+          continue;
+        }
+        P.T[i] = temperature(ep, mp.strength.cv, mp.strength.T_room);
+        if (fail) {
+          if (tensile_failure(mp.failure, p)) P.failed[i] = 1;
+          if (P.failed[i]) p = failed_pressure(p);
+        }
+        P.p[i] = p;
+        P.cs[i] = std::sqrt(c2);
+        if (str) {
+          const double G = (fail && P.failed[i]) ? 0.0 : shear_modulus(mp.strength, P.T[i]);
+          P.cl[i] = std::sqrt(longitudinal_c2(c2, G, rhop));
+        }
+      }
+      if (str && fail && P.failed[i])
+        for (int c = 0; c < 6; ++c)
+          Sp[c] = 0.0;
+      if (as) {
+        SymTensor3 S;
+        if (str) S = {Sp[0], Sp[1], Sp[2], Sp[3], Sp[4], Sp[5]};
+        SymTensor3 R = artificial_stress(total_stress(P.p[i], S), rhop, eps_a);
+        P.R[0][i] = R.xx, P.R[1][i] = R.yy, P.R[2][i] = R.zz;
+        P.R[3][i] = R.xy, P.R[4][i] = R.xz, P.R[5][i] = R.yz;
+        P.wdp[i] = W(P.sp[i], hp);
+      }
+    }
+    if (P.Sp[0]) // kept only for the wall friction (symmetry.cpp)
+      for (int c = 0; c < 6; ++c)
+        P.Sp[c][i] = Sp[c];
+    // The pair loops' packed row, with the bracket stress s = (S - p I)/rho^2.
+    PairIn& r = q[i];
+    r.x = P.x[i], r.y = P.y[i], r.z = P.z[i], r.h = hp;
+    r.vx = vpx, r.vy = vpy, r.vz = vpz, r.m = P.m[i];
+    r.rho = rhop, r.cs = P.cs[i];
+    const double pr = P.p[i] * ir2;
+    if (str) {
+      r.s[0] = Sp[0] * ir2 - pr, r.s[1] = Sp[1] * ir2 - pr, r.s[2] = Sp[2] * ir2 - pr;
+      r.s[3] = Sp[3] * ir2, r.s[4] = Sp[4] * ir2, r.s[5] = Sp[5] * ir2;
+    } else {
+      r.s[0] = r.s[1] = r.s[2] = -pr;
+      r.s[3] = r.s[4] = r.s[5] = 0.0;
+    }
+    if (qa) { // the previous accelerations (the force loop adds the new ones)
+      AccIn& a = qa[i];
+      a.aox = P.ax[i], a.aoy = P.ay[i], a.aoz = P.az[i], a.m = P.m[i], a.pad = 0.0;
+    }
+    if (qs) {
+      for (int c = 0; c < 6; ++c)
+        qs[i].R[c] = P.R[c][i];
+      qs[i].wdp = P.wdp[i];
+      qs[i].pad = 0.0;
     }
   }
+  p_->q = q;
+  p_->qa = qa;
+  p_->qs = qs;
   if (bad >= 0) {
-    const std::uint64_t i = std::uint64_t(bad);
     std::ostringstream o;
     o << "equation of state out of its valid range (" << to_string(EosStatus(bad_status))
-      << ") at predicted rho = " << P.rhop[i] << " kg/m^3, e = " << P.ep[i] << " J/kg";
-    fail_particle(i, o.str());
+      << ") at predicted rho = " << bad_rho << " kg/m^3, e = " << bad_e << " J/kg";
+    fail_particle(std::uint64_t(bad), o.str());
   }
 }
 
-void Solver::force_pass() {
+void Solver::force_pass(double dt) {
   Ptrs& P = *p_;
   // Which particles must be evaluated: disturbed ones and those with a disturbed neighbour
   // or a neighbour in other motion. The rest have exactly zero rates (see docs/solver.md).
@@ -1448,7 +1531,7 @@ void Solver::force_pass() {
     nact += a;
   }
   n_active_ = comm_.sum(nact);
-  prepare();
+  prepare(dt);
   refresh_ghosts(2);
 
   PairConsts K{};
@@ -1463,6 +1546,7 @@ void Solver::force_pass() {
   K.pressure_only = pressure_only_.data();
   K.bulk = bulk_.data();
   K.nb = int(ps_.meta.body_names.size());
+  K.h2 = 0.5 * dt;
 
   const double ni = std::nearbyint(K.as_n);
   K.as_ni = (ni == K.as_n && ni >= 0.0 && ni <= 16.0) ? int(ni) : -1;
@@ -1470,12 +1554,6 @@ void Solver::force_pass() {
   static const auto etab = energy_table(std::make_integer_sequence<int, 128>{});
   const int fx = effect_bits(scene_, box_, any_pressure_only_);
   const int general = K.as_ni < 0 && (fx & 2) ? 1 : 0;
-  if (compatible_) { // keep the previous accelerations for the energy sums D
-    std::memcpy(P.aox, P.ax, P.n * sizeof(double));
-    std::memcpy(P.aoy, P.ay, P.n * sizeof(double));
-    std::memcpy(P.aoz, P.az, P.n * sizeof(double));
-  }
-  pack_pair_inputs();
   if (compatible_) { // room for the kernel-support bits of every list (one word per 64 entries)
     if (smask_gen_ != grid_.generation()) {
       smask_gen_ = grid_.generation();
@@ -1513,8 +1591,11 @@ void Solver::force_pass() {
   pair_evals_ += ftab[fx | general << 7](P, K, grid_, mats_);
   if (initialised_ && scene_.run.any_wall_friction()) wall_friction(dt_);
   if (compatible_) {
+    AccIn* qa = P.qa;
+#pragma omp parallel for schedule(static)
+    for (std::uint64_t i = 0; i < P.n; ++i)
+      qa[i].ax = P.ax[i], qa[i].ay = P.ay[i], qa[i].az = P.az[i];
     refresh_ghosts(3);
-    pack_accelerations();
     etab[(fx & 63) | general << 6](P, K, grid_);
   }
   if (store) { // room for all of the next pass (1/8 more), within the memory budget
@@ -1538,66 +1619,6 @@ void Solver::limit_pair_store(std::uint64_t bytes) {
 
 std::uint64_t Solver::pair_store_bytes() const {
   return tst_.size() * sizeof(PairT);
-}
-
-void Solver::pack_pair_inputs() {
-  Ptrs& P = *p_;
-  const std::uint64_t n = P.nt;
-  if (pk_.size() < n + 1) pk_.resize(n + 1);
-  PairIn* q = pk_.data();
-  // The dummy row that pads neighbour lists (compact_list): far from everything, at rest,
-  // massless, unstressed.
-  q[n] = PairIn{};
-  q[n].x = q[n].y = q[n].z = 1e30;
-  q[n].h = 1.0;
-  q[n].rho = 1.0;
-  const bool str = P.Sp[0] != nullptr;
-#pragma omp parallel for schedule(static)
-  for (std::uint64_t i = 0; i < n; ++i) {
-    PairIn& r = q[i];
-    r.x = P.x[i], r.y = P.y[i], r.z = P.z[i], r.h = P.hp[i];
-    r.vx = P.vpx[i], r.vy = P.vpy[i], r.vz = P.vpz[i], r.m = P.m[i];
-    r.rho = P.rhop[i], r.cs = P.cs[i];
-    const double pr = P.Pr[i];
-    if (str) { // S/rho^2 as prepare() forms p/rho^2 (the same operations, so the same bits)
-      const double ir2 = 1.0 / (P.rhop[i] * P.rhop[i]);
-      r.s[0] = P.Sp[0][i] * ir2 - pr, r.s[1] = P.Sp[1][i] * ir2 - pr;
-      r.s[2] = P.Sp[2][i] * ir2 - pr;
-      r.s[3] = P.Sp[3][i] * ir2, r.s[4] = P.Sp[4][i] * ir2, r.s[5] = P.Sp[5][i] * ir2;
-    } else {
-      r.s[0] = r.s[1] = r.s[2] = -pr;
-      r.s[3] = r.s[4] = r.s[5] = 0.0;
-    }
-  }
-  P.q = q;
-  if (P.R[0]) { // artificial stress; its dummy row brings f = 0 (W = 0 far away) and R = 0
-    if (pks_.size() < n + 1) pks_.resize(n + 1);
-    AsIn* a = pks_.data();
-    a[n] = AsIn{};
-    a[n].wdp = 1.0;
-#pragma omp parallel for schedule(static)
-    for (std::uint64_t i = 0; i < n; ++i) {
-      for (int c = 0; c < 6; ++c)
-        a[i].R[c] = P.R[c][i];
-      a[i].wdp = P.wdp[i];
-    }
-    P.qs = a;
-  }
-}
-
-void Solver::pack_accelerations() {
-  Ptrs& P = *p_;
-  const std::uint64_t n = P.nt;
-  if (pka_.size() < n + 1) pka_.resize(n + 1);
-  AccIn* a = pka_.data();
-  a[n] = AccIn{}; // the dummy row (massless in PairIn)
-#pragma omp parallel for schedule(static)
-  for (std::uint64_t i = 0; i < n; ++i) {
-    AccIn& r = a[i];
-    r.ax = P.ax[i], r.ay = P.ay[i], r.az = P.az[i];
-    r.aox = P.aox[i], r.aoy = P.aoy[i], r.aoz = P.aoz[i], r.m = P.m[i], r.pad = 0.0;
-  }
-  P.qa = a;
 }
 
 void Solver::check_finite_rates() {
@@ -1717,8 +1738,9 @@ void Solver::post_kick2(double dt) {
       if (P.afx) de2 -= 0.5 * (vbx * P.afx[i] + vby * P.afy[i] + vbz * P.afz[i]);
     } else { // standard rate at the force evaluation's velocities
       Qn = 0.0;
-      de2 = 0.5 * (-(P.vpx[i] * ax + P.vpy[i] * ay + P.vpz[i] * az) + P.B[i]);
-      if (P.afx) de2 -= 0.5 * (P.vpx[i] * P.afx[i] + P.vpy[i] * P.afy[i] + P.vpz[i] * P.afz[i]);
+      const PairIn& r = P.q[i]; // the predicted velocity is in the packed row
+      de2 = 0.5 * (-(r.vx * ax + r.vy * ay + r.vz * az) + P.B[i]);
+      if (P.afx) de2 -= 0.5 * (r.vx * P.afx[i] + r.vy * P.afy[i] + r.vz * P.afz[i]);
     }
     P.Q[i] = Qn;
     P.erate[i] = de2;
@@ -1776,15 +1798,9 @@ void Solver::step() {
     // First force evaluation at the initial state (dt = 0): every particle is evaluated.
     rebuild();
     Ptrs& Q = *p_;
-    std::memcpy(Q.vpx, Q.vx, Q.n * 8), std::memcpy(Q.vpy, Q.vy, Q.n * 8);
-    std::memcpy(Q.vpz, Q.vz, Q.n * 8), std::memcpy(Q.rhop, Q.rho, Q.n * 8);
-    std::memcpy(Q.ep, Q.e, Q.n * 8), std::memcpy(Q.hp, Q.h, Q.n * 8);
     std::fill(Q.ax, Q.ax + Q.n, 0.0), std::fill(Q.ay, Q.ay + Q.n, 0.0);
     std::fill(Q.az, Q.az + Q.n, 0.0);
-    if (scene_.physics.strength)
-      for (int c = 0; c < 6; ++c)
-        std::memcpy(Q.Sp[c], Q.S[c], Q.n * 8);
-    force_pass();
+    force_pass(0.0); // at the state itself: no prediction
     for (std::uint64_t i = 0; i < Q.n; ++i) {
       Q.Q[i] = Q.B[i];
       Q.erate[i] = 0.5 * (-(Q.vx[i] * Q.ax[i] + Q.vy[i] * Q.ay[i] + Q.vz[i] * Q.az[i]) + Q.B[i]);
@@ -1820,7 +1836,7 @@ void Solver::step() {
   const bool str = scene_.physics.strength;
   const bool vh = scene_.physics.variable_h;
   const bool xs = scene_.physics.xsph.has_value();
-  // Kick 1, prediction and drift.
+  // Kick 1 and drift (the predicted state is formed after any rebuild, in prepare).
 #pragma omp parallel for schedule(static) firstprivate(R)
   for (std::uint64_t i = 0; i < R.n; ++i) {
     const double ax = R.ax[i], ay = R.ay[i], az = R.az[i];
@@ -1829,36 +1845,18 @@ void Solver::step() {
       double de1 = compatible_ ? 0.5 * (-(vbx * ax + vby * ay + vbz * az) + R.Q[i] + q4 * R.Cc[i])
                                : R.erate[i];
       if (compatible_ && R.afx) de1 -= 0.5 * (vbx * R.afx[i] + vby * R.afy[i] + vbz * R.afz[i]);
-      R.vpx[i] = R.vx[i] + dt * ax;
-      R.vpy[i] = R.vy[i] + dt * ay;
-      R.vpz[i] = R.vz[i] + dt * az;
+      R.erate[i] = de1; // the prediction's energy rate (prepare)
       R.vx[i] += h2 * ax;
       R.vy[i] += h2 * ay;
       R.vz[i] += h2 * az;
-      R.ep[i] = R.e[i] + dt * de1;
       R.e[i] += h2 * de1;
-      const double rf = rho_floor_[R.mat[i]];
-      R.rhop[i] = std::max(R.rho[i] + dt * R.drho[i], rf);
-      R.rho[i] = std::max(R.rho[i] + h2 * R.drho[i], rf);
-      if (vh) {
-        R.hp[i] = std::clamp(R.h[i] + dt * R.dh[i], scene_.physics.h_min_factor * R.h0[i],
-                             scene_.physics.h_max_factor * R.h0[i]);
+      R.rho[i] = std::max(R.rho[i] + h2 * R.drho[i], rho_floor_[R.mat[i]]);
+      if (vh)
         R.h[i] = std::clamp(R.h[i] + h2 * R.dh[i], scene_.physics.h_min_factor * R.h0[i],
                             scene_.physics.h_max_factor * R.h0[i]);
-      } else {
-        R.hp[i] = R.h[i];
-      }
-      if (str)
-        for (int c = 0; c < 6; ++c) {
-          R.Sp[c][i] = R.S[c][i] + dt * R.dS[c][i];
-          R.S[c][i] += h2 * R.dS[c][i];
-        }
-    } else {
-      R.vpx[i] = R.vx[i], R.vpy[i] = R.vy[i], R.vpz[i] = R.vz[i];
-      R.ep[i] = R.e[i], R.rhop[i] = R.rho[i], R.hp[i] = R.h[i];
       if (str)
         for (int c = 0; c < 6; ++c)
-          R.Sp[c][i] = R.S[c][i];
+          R.S[c][i] += h2 * R.dS[c][i];
     }
     double ux = R.vx[i], uy = R.vy[i], uz = R.vz[i];
     if (xs) ux += R.xsx[i], uy += R.xsy[i], uz += R.xsz[i];
@@ -1868,8 +1866,8 @@ void Solver::step() {
   }
   for (int a = 0; a < 3; ++a)
     ref_d_[a] += dt * ref_v_[a];
-  if (needs_rebuild()) rebuild();
-  force_pass();
+  if (needs_rebuild(dt)) rebuild();
+  force_pass(dt);
   post_kick2(dt);
   time_ += dt;
   ++step_;

@@ -118,11 +118,11 @@ private:
   void setup_columns();
   void bind();
   void rebuild();
-  bool needs_rebuild() const;
+  bool needs_rebuild(double dt) const;
   void reference_velocity(double* cv) const;
-  void force_pass();
+  void force_pass(double dt);
   void compute_dt();
-  void prepare();
+  void prepare(double dt);
   void post_kick2(double dt);
   [[noreturn]] void fail_particle(std::uint64_t i, const std::string& what);
   void check_finite_rates();
@@ -148,7 +148,7 @@ private:
   std::uint64_t pair_evals_ = 0;
   std::uint64_t rebuilds_ = 0;
   bool initialised_ = false;
-  bool prepared_ = false;  ///< prepare() has evaluated every particle once in this process
+  bool prepared_ = false;  ///< prepare has evaluated every particle once in this process
   bool compatible_ = true; ///< compatible energy update (run.energy_update)
   std::array<double, 3> dom_lo_{}, dom_hi_{};
   double removed_mass_ = 0, removed_ekin_ = 0, removed_eint_ = 0;
@@ -225,8 +225,6 @@ private:
   std::vector<std::uint32_t> toff_; ///< each particle's first block in tst_ (or kNoStore)
   std::uint64_t tstore_budget_ = 0; ///< most blocks tst_ may take (a share of the memory)
   std::uint64_t tnext_ = 0;         ///< blocks of tst_ handed out in this pass
-  void pack_pair_inputs();
-  void pack_accelerations();
 
 public:
   ~Solver();

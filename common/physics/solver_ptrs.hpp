@@ -6,10 +6,11 @@
 
 namespace sph {
 
-/// Packed per-row inputs of the pair loops, copied once per force pass (owned rows, MPI ghosts
-/// and mirror images alike), so that a neighbour's data is two cache lines instead of a dozen
-/// columns: predicted position, h, predicted velocity, mass; predicted density, sound speed and
-/// the momentum-bracket stress s = (S - p I) / rho^2 (xx, yy, zz, xy, xz, yz).
+/// Packed per-row inputs of the pair loops, written once per force pass by Solver::prepare for
+/// the owned rows (the only place the predicted state is kept) and copied from their owners for
+/// MPI ghosts and mirror images, so that a neighbour's data is two cache lines instead of a
+/// dozen columns: predicted position, h, predicted velocity, mass; predicted density, sound speed
+/// and the momentum-bracket stress s = (S - p I) / rho^2 (xx, yy, zz, xy, xz, yz).
 struct alignas(64) PairIn {
   double x, y, z, h, vx, vy, vz, m;
   double rho, cs, s[6];
@@ -39,20 +40,22 @@ struct Solver::Ptrs {
   const std::uint64_t* id = nullptr;
   double *x, *y, *z, *vx, *vy, *vz, *m, *rho, *e, *h, *p, *cs, *T, *sp;
   std::int32_t *body, *mat;
-  double *S[6] = {}, *dS[6] = {}, *Sp[6] = {}, *R[6] = {};
+  double *S[6] = {}, *dS[6] = {}, *R[6] = {};
+  double* Sp[6] = {}; ///< the predicted S (Solver::prepare), kept only for the wall friction
 
   double *eps_p = nullptr, *edot = nullptr, *dmg = nullptr, *cl = nullptr;
   std::uint8_t* failed = nullptr;
   double *ax, *ay, *az, *drho, *dh = nullptr, *h0 = nullptr, *Q, *Cc, *erate;
   double *xr, *yr, *zr, *mumax, *rl;
   std::uint8_t *disturbed, *active, *lone = nullptr;
-  double *vpx, *vpy, *vpz, *rhop, *ep, *hp, *Pr;
-  double *aox, *aoy, *aoz, *B, *Dd;
+  double *B, *Dd;
   double *xsx = nullptr, *xsy = nullptr, *xsz = nullptr, *wdp = nullptr;
   double *afx = nullptr, *afy = nullptr, *afz = nullptr; ///< wall friction's part of a
-  const PairIn* q = nullptr; ///< packed pair inputs, nt rows (set by force_pass)
-  const AccIn* qa = nullptr; ///< packed accelerations, nt rows (compatible energy only)
-  const AsIn* qs = nullptr;  ///< packed artificial stress, nt + 1 rows (set by force_pass)
+  const PairIn* q = nullptr; ///< packed pair inputs, nt + 1 rows (set by Solver::prepare)
+  /// Packed accelerations, nt + 1 rows (compatible energy only): the previous ones and m set by
+  /// Solver::prepare, the new ones by the force loop (and the wall friction).
+  AccIn* qa = nullptr;
+  const AsIn* qs = nullptr; ///< packed artificial stress, nt + 1 rows (set by force_pass)
   /// Which list entries the force loop found within the kernel support: bit k of particle i's
   /// words (from smask_off[i] on) for entry k of its list, so that the energy loop of the same
   /// pass takes the same neighbours without testing them again (compatible energy only).

@@ -148,41 +148,51 @@ void Solver::refresh_mirrors(int round) {
       f[n0 + g] = mask[g] >> a & 1 ? (pos ? p2 - v : -v) : v;
     }
   };
-  auto tensor = [&](double* const* f) {
-    for (int t = 0; t < 6; ++t) {
-      double* ft = f[t];
-      if (!ft) continue;
-      const int a = kTa[t], b = kTb[t];
-#pragma omp parallel for schedule(static)
-      for (std::uint64_t g = 0; g < k; ++g) {
-        const int m = mask[g];
-        const bool flip = ((m >> a) ^ (m >> b)) & 1;
-        ft[n0 + g] = flip ? -ft[src[g]] : ft[src[g]];
-      }
-    }
-  };
   if (round == 1) {
     double* pos[3] = {P.x, P.y, P.z};
     double* vel[3] = {P.vx, P.vy, P.vz};
-    double* velp[3] = {P.vpx, P.vpy, P.vpz};
     for (int a = 0; a < 3; ++a) {
       vec(pos[a], a, true);
       vec(vel[a], a, false);
-      vec(velp[a], a, false);
     }
-    copy(P.hp), copy(P.rhop);
     for (std::uint64_t g = 0; g < k; ++g)
       P.disturbed[n0 + g] = P.disturbed[src[g]];
-  } else if (round == 2) {
-    copy(P.cs), copy(P.Pr), copy(P.wdp);
-    tensor(P.Sp);
-    tensor(P.R);
+  } else if (round == 2) { // the packed rows (Solver::prepare), reflected
+    copy(P.p);
+    double p2[3];
+    for (int a = 0; a < 3; ++a)
+      p2[a] = 2.0 * scene_.run.symmetry_point[a];
+    PairIn* q = pk_.data();
+    AsIn* qs = P.qs ? pks_.data() : nullptr;
+#pragma omp parallel for schedule(static)
+    for (std::uint64_t g = 0; g < k; ++g) {
+      const int m = mask[g];
+      PairIn r = q[src[g]];
+      double* pos[3] = {&r.x, &r.y, &r.z};
+      double* vel[3] = {&r.vx, &r.vy, &r.vz};
+      for (int a = 0; a < 3; ++a)
+        if (m >> a & 1) *pos[a] = p2[a] - *pos[a], *vel[a] = -*vel[a];
+      for (int t = 3; t < 6; ++t) // the diagonal of a reflected tensor is unchanged
+        if (((m >> kTa[t]) ^ (m >> kTb[t])) & 1) r.s[t] = -r.s[t];
+      q[n0 + g] = r;
+      if (qs) {
+        AsIn u = qs[src[g]];
+        for (int t = 3; t < 6; ++t)
+          if (((m >> kTa[t]) ^ (m >> kTb[t])) & 1) u.R[t] = -u.R[t];
+        qs[n0 + g] = u;
+      }
+    }
   } else {
-    double* acc[3] = {P.ax, P.ay, P.az};
-    double* acco[3] = {P.aox, P.aoy, P.aoz};
-    for (int a = 0; a < 3; ++a) {
-      vec(acc[a], a, false);
-      vec(acco[a], a, false);
+    AccIn* qa = pka_.data();
+#pragma omp parallel for schedule(static)
+    for (std::uint64_t g = 0; g < k; ++g) {
+      const int m = mask[g];
+      AccIn r = qa[src[g]];
+      double* acc[3] = {&r.ax, &r.ay, &r.az};
+      double* acco[3] = {&r.aox, &r.aoy, &r.aoz};
+      for (int a = 0; a < 3; ++a)
+        if (m >> a & 1) *acc[a] = -*acc[a], *acco[a] = -*acco[a];
+      qa[n0 + g] = r;
     }
   }
 }
@@ -226,7 +236,7 @@ void Solver::wall_friction(double dt) {
 #pragma omp parallel for schedule(static)
     for (std::uint64_t i = 0; i < P.n; ++i) {
       if (!P.active[i]) continue;
-      const double vol = P.m[i] / P.rhop[i];
+      const double vol = P.m[i] / P.q[i].rho; // at the predicted density
       const double d = std::cbrt(vol);
       if (!(c[a][i] - p0 < d)) continue;
       const double sn = P.p[i] - P.Sp[a][i];
@@ -244,6 +254,7 @@ void Solver::wall_friction(double dt) {
       const double f = std::min(tau * d * d / P.m[i], wn / dt);
       aa[t1][i] -= f * w1 / wn, af[t1][i] -= f * w1 / wn;
       aa[t2][i] -= f * w2 / wn, af[t2][i] -= f * w2 / wn;
+      if (P.qa) P.qa[i].ax = P.ax[i], P.qa[i].ay = P.ay[i], P.qa[i].az = P.az[i];
     }
   }
 }

@@ -222,9 +222,14 @@ TEST(SolidSwitches, OnlyWhatTheSceneAsksForIsStored) {
     for (const char* c : S)
       EXPECT_EQ(q.has(c), str) << c << " mode " << mode;
     EXPECT_EQ(q.has(col::eps_p), str);
-    for (const char* c : {"dsxx", "spxx", "edot", "cl"})
+    for (const char* c : {"dsxx", "edot", "cl"})
       EXPECT_EQ(q.has(c), str) << c;
     EXPECT_FALSE(q.has("srxx")); // S/rho^2 is formed while packing the pair rows, not stored
+    // The predicted state lives only in the packed pair rows (Solver::prepare), the previous
+    // accelerations only in the packed rows of the energy sums; the predicted stress is kept
+    // as columns only for a wall with friction.
+    for (const char* c : {"vpx", "vpy", "vpz", "rhop", "ep", "hp", "Pr", "aox", "spxx"})
+      EXPECT_FALSE(q.has(c)) << c;
     EXPECT_EQ(q.has(col::damage), fail);
     EXPECT_EQ(q.has(col::failed), fail);
     EXPECT_FALSE(q.has("arxx")); // artificial stress not asked for
