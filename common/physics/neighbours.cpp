@@ -170,6 +170,30 @@ void NeighbourGrid::build(const double* x, const double* y, const double* z, std
     throw RuntimeFailure("more than 2^32 particles in one process");
   cutoff_ = cutoff;
   CellFrame f = make_frame(x, y, z, n, cutoff, box, origin, axes_);
+  // Layers of cells along the slowest axis, as index ranges of the listed particles when they
+  // are in cell order (the solver sorts its owned rows so; skipped particles count with the layer
+  // of their position): a list then holds only particles of its own layer and the two next to
+  // it. None along a periodic slowest axis (its first and last layers are neighbours).
+  layers_.clear();
+  const std::uint64_t nl = std::min(n, n_lists);
+  if (f.count[axes_[0]] == 0 && nl > 0) {
+    const double* ca[3] = {x, y, z};
+    const double* c = ca[axes_[0]];
+    std::int64_t prev = 0;
+    bool ordered = true;
+    for (std::uint64_t i = 0; i < nl && ordered; ++i) {
+      const std::int64_t k = cell_coord(f, axes_[0], c[i]);
+      if (i == 0 || k != prev) {
+        if (i > 0 && k < prev) ordered = false;
+        layers_.push_back(i);
+        prev = k;
+      }
+    }
+    if (ordered)
+      layers_.push_back(nl);
+    else
+      layers_.clear();
+  }
   std::vector<std::uint64_t> keys(n);
 #pragma omp parallel for schedule(static)
   for (std::uint64_t i = 0; i < n; ++i)

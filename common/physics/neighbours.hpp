@@ -61,6 +61,11 @@ public:
   std::uint32_t count(std::uint64_t i) const { return count_[i]; }
   const std::uint32_t* const* lists() const { return begin_.data(); }
   const std::uint32_t* counts() const { return count_.data(); }
+  /// Where each layer of cells along the slowest axis starts among the listed particles (then
+  /// their count): when not empty, the list of a particle of layer L holds only particles of
+  /// layers L - 1 .. L + 1 and rows beyond the listed ones (ghosts). Empty when the listed
+  /// particles are not in cell order or the slowest axis is periodic.
+  const std::vector<std::uint64_t>& layer_starts() const { return layers_; }
   /// Counts the builds: lists, and anything sized to them, change when it does.
   std::uint64_t generation() const { return generation_; }
   std::uint64_t occupied_cells() const { return cell_keys_.size(); }
@@ -95,6 +100,7 @@ private:
   std::vector<std::uint64_t> cell_keys_;  // sorted unique occupied cell keys
   std::vector<std::uint64_t> cell_start_; // start of each cell in `order_` (size cells+1)
   std::vector<std::uint32_t> order_;      // particle indices sorted by cell
+  std::vector<std::uint64_t> layers_;     // layer_starts()
   double cutoff_ = 0;
 };
 

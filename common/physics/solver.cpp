@@ -277,7 +277,8 @@ inline std::uint64_t take_blocks(const Solver::Ptrs& P, std::uint64_t nb) {
   return o;
 }
 
-// A block of pair terms to the store, past the caches (the energy loop reads it much later).
+// A block of pair terms to the store, past the caches (the energy loop reads it a slab later at
+// the soonest).
 inline void stream_block(PairT& dst, const PairT& src) {
 #if defined(__AVX__)
   for (int c = 0; c < 3; ++c)
@@ -406,7 +407,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
 #pragma omp parallel reduction(+ : pairs)
   {
 #pragma omp for schedule(dynamic, 128) nowait
-    for (std::uint64_t i = 0; i < P.n; ++i) {
+    for (std::uint64_t i = P.lo; i < P.hi; ++i) {
       static thread_local std::vector<std::uint32_t> jl;
       if (!P.active[i]) {
         P.ax[i] = P.ay[i] = P.az[i] = 0.0;
@@ -666,7 +667,7 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
   constexpr bool pad = ASM != 2 && !IFC;
   const std::uint32_t dummy = std::uint32_t(P.nt);
 #pragma omp parallel for schedule(dynamic, 128)
-  for (std::uint64_t i = 0; i < P.n; ++i) {
+  for (std::uint64_t i = P.lo; i < P.hi; ++i) {
     static thread_local std::vector<std::uint32_t> jl;
     if (!P.active[i]) {
       P.Cc[i] = 0.0;
@@ -1575,35 +1576,95 @@ void Solver::force_pass(double dt) {
   // The store of pair terms for the energy loop (only the vectorised instantiations use it; the
   // scalar ones, `pad` false in the loops, neither store nor read).
   const bool store = compatible_ && scene_.run.store_pair_terms;
-  if (store) {
-    if (toff_.size() < P.n) toff_.resize(P.n);
-    P.tst = tst_.data();
-    P.tcap = tst_.size();
-    P.toff = toff_.data();
-    tnext_ = 0;
-    P.tnext = &tnext_;
-    static std::atomic<std::uint64_t> passes{0}; // unique over all solvers (take_blocks' shares)
-    P.tpass = ++passes;
-  } else {
-    P.tst = nullptr;
-    P.toff = nullptr;
-  }
-  pair_evals_ += ftab[fx | general << 7](P, K, grid_, mats_);
-  if (initialised_ && scene_.run.any_wall_friction()) wall_friction(dt_);
-  if (compatible_) {
+  static std::atomic<std::uint64_t> passes{0}; // unique over all solvers (take_blocks' shares)
+  const auto force = ftab[fx | general << 7];
+  const auto energy = etab[(fx & 63) | general << 6];
+  auto new_accelerations = [&](std::uint64_t lo, std::uint64_t hi) { // into the packed rows
     AccIn* qa = P.qa;
 #pragma omp parallel for schedule(static)
-    for (std::uint64_t i = 0; i < P.n; ++i)
+    for (std::uint64_t i = lo; i < hi; ++i)
       qa[i].ax = P.ax[i], qa[i].ay = P.ay[i], qa[i].az = P.az[i];
-    refresh_ghosts(3);
-    etab[(fx & 63) | general << 6](P, K, grid_);
+  };
+  // Slabs of whole cell layers along the slowest axis (one process, no ghost or mirror rows): a
+  // slab's energy sums need the new accelerations of its own and the two next slabs only, so
+  // they follow the force loop slab by slab, and the store of pair terms holds two slabs at a
+  // time instead of the whole pass (streamed past the caches all the same: written like cached
+  // data, the stores' line fills made (a) slower, performance.md).
+  std::vector<std::uint64_t> slabs;
+  if (store && P.nt == P.n && !comm_.distributed() && !scene_.run.any_wall_friction()) {
+    const std::vector<std::uint64_t>& L = grid_.layer_starts();
+    const std::uint64_t want = std::max<std::uint64_t>(slab_min_, P.n / kSlabsMax);
+    if (L.size() >= 2 && L.back() == P.n) {
+      slabs.push_back(0);
+      for (std::size_t k = 1; k < L.size(); ++k)
+        if (L[k] - slabs.back() >= want || k + 1 == L.size()) slabs.push_back(L[k]);
+      // the last slab merged with the one before when short
+      if (slabs.size() > 2 && slabs[slabs.size() - 1] - slabs[slabs.size() - 2] < want / 2)
+        slabs.erase(slabs.end() - 2);
+    }
+    if (slabs.size() < 3) slabs.clear(); // one slab: the whole pass
   }
-  if (store) { // room for all of the next pass (1/8 more), within the memory budget
-    const std::uint64_t need = tnext_;
-    if (need > tst_.size() && tst_.size() < tstore_budget_) {
-      const std::uint64_t want = std::min(need + need / 8, tstore_budget_);
+  last_slabs_ = slabs.empty() ? 0 : slabs.size() - 1;
+  if (!slabs.empty()) {
+    if (toff_.size() < P.n) toff_.resize(P.n);
+    const std::uint64_t half = tst_.size() / 2;
+    std::uint64_t used[2] = {0, 0}, need = 0;
+    Ptrs E = P;
+    for (std::size_t k = 0; k + 1 < slabs.size(); ++k) {
+      P.lo = slabs[k], P.hi = slabs[k + 1];
+      P.tst = tst_.data() + (k % 2) * half;
+      P.tcap = half;
+      P.toff = toff_.data();
+      used[k % 2] = 0;
+      P.tnext = &used[k % 2];
+      P.tpass = ++passes;
+      pair_evals_ += force(P, K, grid_, mats_);
+      need = std::max(need, used[k % 2]);
+      new_accelerations(P.lo, P.hi);
+      if (k >= 1) {
+        E = P;
+        E.lo = slabs[k - 1], E.hi = slabs[k];
+        E.tst = tst_.data() + ((k - 1) % 2) * half;
+        energy(E, K, grid_);
+      }
+    }
+    E = P;
+    E.lo = slabs[slabs.size() - 2], E.hi = slabs.back();
+    energy(E, K, grid_);
+    // room for the largest slab of the next pass (1/8 more) in each half, within the budget
+    if (need > half && 2 * half < tstore_budget_) {
+      const std::uint64_t want = std::min(need + need / 8, tstore_budget_ / 2);
       std::vector<PairT>().swap(tst_);
-      tst_.resize(want);
+      tst_.resize(2 * want);
+    }
+  } else {
+    P.lo = 0, P.hi = P.n;
+    if (store) {
+      if (toff_.size() < P.n) toff_.resize(P.n);
+      P.tst = tst_.data();
+      P.tcap = tst_.size();
+      P.toff = toff_.data();
+      tnext_ = 0;
+      P.tnext = &tnext_;
+      P.tpass = ++passes;
+    } else {
+      P.tst = nullptr;
+      P.toff = nullptr;
+    }
+    pair_evals_ += force(P, K, grid_, mats_);
+    if (initialised_ && scene_.run.any_wall_friction()) wall_friction(dt_);
+    if (compatible_) {
+      new_accelerations(0, P.n);
+      refresh_ghosts(3);
+      energy(P, K, grid_);
+    }
+    if (store) { // room for all of the next pass (1/8 more), within the memory budget
+      const std::uint64_t need = tnext_;
+      if (need > tst_.size() && tst_.size() < tstore_budget_) {
+        const std::uint64_t want = std::min(need + need / 8, tstore_budget_);
+        std::vector<PairT>().swap(tst_);
+        tst_.resize(want);
+      }
     }
   }
   check_finite_rates();

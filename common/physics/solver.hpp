@@ -109,6 +109,9 @@ public:
   /// Per-particle skins (rebuild): sized for kSkinSteps steps of the particle's speed relative to
   /// the lists' reference motion (the median velocity), up to kSkinCapTenths tenths of its h.
   static constexpr int kSkinSteps = 8, kSkinCapTenths = 12;
+  /// Slabs of the force and energy loops (force_pass): at least kSlabMin particles, and at most
+  /// kSlabsMax of them.
+  static constexpr std::uint64_t kSlabMin = 4096, kSlabsMax = 64;
   /// The lists' reference motion (m/s; the median velocity at the last build) and its
   /// displacement since then (m): the skins are sized, and displacements measured, against it.
   const std::array<double, 3>& list_reference_velocity() const { return ref_v_; }
@@ -209,6 +212,10 @@ public:
   void limit_pair_store(std::uint64_t bytes);
   /// Bytes the store of pair terms holds now.
   std::uint64_t pair_store_bytes() const;
+  /// Sets the smallest slab of the force and energy loops (default kSlabMin particles; for tests).
+  void set_slab_min(std::uint64_t n) { slab_min_ = n; }
+  /// Slabs of the last force pass (0: the whole pass at once; force_pass).
+  std::uint64_t last_slabs() const { return last_slabs_; }
 
 private:
 public:
@@ -225,6 +232,7 @@ private:
   std::vector<std::uint32_t> toff_; ///< each particle's first block in tst_ (or kNoStore)
   std::uint64_t tstore_budget_ = 0; ///< most blocks tst_ may take (a share of the memory)
   std::uint64_t tnext_ = 0;         ///< blocks of tst_ handed out in this pass
+  std::uint64_t slab_min_ = kSlabMin, last_slabs_ = 0;
 
 public:
   ~Solver();

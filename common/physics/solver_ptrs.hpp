@@ -35,8 +35,9 @@ struct alignas(64) AsIn {
 };
 
 struct Solver::Ptrs {
-  std::uint64_t n = 0;  ///< owned particles (the loops run over these)
-  std::uint64_t nt = 0; ///< owned + ghost rows
+  std::uint64_t n = 0;          ///< owned particles
+  std::uint64_t nt = 0;         ///< owned + ghost rows
+  std::uint64_t lo = 0, hi = 0; ///< the rows the pair loops run over (a slab of the owned ones)
   const std::uint64_t* id = nullptr;
   double *x, *y, *z, *vx, *vy, *vz, *m, *rho, *e, *h, *p, *cs, *T, *sp;
   std::int32_t *body, *mat;

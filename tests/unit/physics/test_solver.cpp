@@ -537,6 +537,37 @@ TEST(Solver, StoredPairTermsGiveIdenticalResults) {
   expect_same_state(a.particles(), c.particles());
 }
 
+// The energy sums slab by slab (force_pass: cell layers along the slowest axis, each slab's sums
+// once its neighbours' accelerations are known, the store holding two slabs): the same results as
+// the whole pass and as no store at all, with less store.
+TEST(Solver, SlabbedEnergySumsGiveIdenticalResults) {
+  const std::string ph =
+      "strength = true\nfailure = true\nartificial_stress = { epsilon = 0.3, n = 4 }\n";
+  Scene on = parse_scene(base_scene(ph, "end_time = 1\nquiet_skipping = false"), "t");
+  Scene off = parse_scene(
+      base_scene(ph, "end_time = 1\nquiet_skipping = false\nstore_pair_terms = false"), "t");
+  Solver whole(on, sphere_on_plate(2.5e-4));
+  Solver slabs(on, sphere_on_plate(2.5e-4));
+  Solver none(off, sphere_on_plate(2.5e-4));
+  whole.set_slab_min(~std::uint64_t(0) / 4); // never: one slab
+  slabs.set_slab_min(200);
+  for (int k = 0; k < 50; ++k) {
+    whole.step();
+    slabs.step();
+    none.step();
+  }
+  EXPECT_GT(whole.diagnostics().e_int, 0.0); // the impact happened
+  EXPECT_EQ(whole.last_slabs(), 0u);
+  EXPECT_GE(slabs.last_slabs(), 4u);
+  EXPECT_EQ(none.last_slabs(), 0u); // no store: nothing to pipeline
+  EXPECT_GT(slabs.pair_store_bytes(), 0u);
+  EXPECT_LT(slabs.pair_store_bytes(), whole.pair_store_bytes() * 3 / 4); // two slabs' room
+  EXPECT_EQ(whole.time(), slabs.time());
+  expect_same_state(whole.particles(), slabs.particles());
+  EXPECT_EQ(whole.time(), none.time());
+  expect_same_state(whole.particles(), none.particles());
+}
+
 TEST(Solver, DormantBodiesSleepUntilReachedAndChangeNothing) {
   auto make = [] {
     ParticleStore ps;
