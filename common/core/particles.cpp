@@ -4,6 +4,8 @@
 #include "common/core/error.hpp"
 
 #include <algorithm>
+#include <tuple>
+#include <vector>
 
 namespace sph {
 
@@ -151,7 +153,8 @@ void ParticleStore::permute(const std::vector<std::uint64_t>& perm) {
   if (perm.size() != n_) throw RuntimeFailure("permutation size does not match particle count");
   // Only the rows between the first and the last that move are touched (the solver re-sorts a
   // mostly sorted store at each list rebuild), column by column in parallel, through one
-  // scratch buffer per thread and column type.
+  // scratch buffer per thread, freed at the end (it would otherwise stay with the threads, some
+  // 40 bytes per particle on 2 threads).
   std::uint64_t lo = 0, hi = n_;
   while (lo < n_ && perm[lo] == lo)
     ++lo;
@@ -159,18 +162,24 @@ void ParticleStore::permute(const std::vector<std::uint64_t>& perm) {
     --hi;
   if (lo >= hi) return;
   const std::int64_t nc = std::int64_t(cols_.size());
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::int64_t c = 0; c < nc; ++c) {
-    std::visit(
-        [&](auto& v) {
-          using T = typename std::decay_t<decltype(v)>::value_type;
-          static thread_local std::vector<T> tmp;
-          tmp.resize(hi - lo);
-          for (std::uint64_t i = lo; i < hi; ++i)
-            tmp[i - lo] = v[perm[i]];
-          std::copy(tmp.begin(), tmp.end(), v.begin() + std::ptrdiff_t(lo));
-        },
-        cols_[std::size_t(c)].data);
+#pragma omp parallel
+  {
+    std::tuple<std::vector<double>, std::vector<std::int32_t>, std::vector<std::uint64_t>,
+               std::vector<std::uint8_t>>
+        bufs; // one per column type
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t c = 0; c < nc; ++c) {
+      std::visit(
+          [&](auto& v) {
+            using T = typename std::decay_t<decltype(v)>::value_type;
+            std::vector<T>& tmp = std::get<std::vector<T>>(bufs);
+            tmp.resize(hi - lo);
+            for (std::uint64_t i = lo; i < hi; ++i)
+              tmp[i - lo] = v[perm[i]];
+            std::copy(tmp.begin(), tmp.end(), v.begin() + std::ptrdiff_t(lo));
+          },
+          cols_[std::size_t(c)].data);
+    }
   }
 }
 

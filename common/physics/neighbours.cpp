@@ -412,6 +412,10 @@ void NeighbourGrid::build_slices(const void* frame, const double* x, const doubl
       }
     }
   }
+  // The copies are only for the build: freed (36 bytes per particle), not kept between builds.
+  std::vector<double>().swap(sx_), std::vector<double>().swap(sy_);
+  std::vector<double>().swap(sz_), std::vector<double>().swap(sr_);
+  std::vector<std::uint32_t>().swap(sj_);
 }
 
 std::uint32_t* NeighbourGrid::Arena::take(std::size_t n, std::size_t block) {

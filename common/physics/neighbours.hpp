@@ -89,7 +89,7 @@ private:
   void build_slices(const void* frame, const double* x, const double* y, const double* z,
                     std::uint64_t n_lists, double cutoff, const double* radius);
   std::size_t block_;
-  // build_slices: coordinates, radii and indices in cell order (kept for their capacity)
+  // build_slices: coordinates, radii and indices in cell order (freed after each build)
   std::vector<double> sx_, sy_, sz_, sr_;
   std::vector<std::uint32_t> sj_;
   CellAxes axes_{2, 1, 0};
