@@ -406,10 +406,11 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
   std::uint64_t pairs = 0;
 #pragma omp parallel reduction(+ : pairs)
   {
-#pragma omp for schedule(dynamic, 128) nowait
+#pragma omp for schedule(dynamic, 32) nowait
     for (std::uint64_t i = P.lo; i < P.hi; ++i) {
       static thread_local std::vector<std::uint32_t> jl;
       if (!P.active[i]) {
+        if (P.qa) P.qa[i] = AccIn{0.0, 0.0, 0.0, P.ax[i], P.ay[i], P.az[i], P.m[i], 0.0};
         P.ax[i] = P.ay[i] = P.az[i] = 0.0;
         P.drho[i] = 0.0;
         P.B[i] = 0.0;
@@ -425,8 +426,9 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
       const PairIn& qi = Q[i];
       const double hi = qi.h, rhoi = qi.rho;
       // As Solver::prepare decides which particles' state it advances to the prediction.
-      const bool moving = STR && K.h2 > 0.0 &&
-                          (P.disturbed[i] || P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0);
+      const double aox = P.ax[i], aoy = P.ay[i], aoz = P.az[i]; // the previous accelerations
+      const bool moving =
+          STR && K.h2 > 0.0 && (P.disturbed[i] || aox != 0.0 || aoy != 0.0 || aoz != 0.0);
       const std::uint32_t np = compact_list<PER, pad>(Q, K, lst[i], cnt[i], qi, dummy, jl,
                                                       P.smask ? P.smask + P.smask_off[i] : nullptr);
       const std::uint32_t* J = jl.data();
@@ -553,6 +555,8 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
       P.ax[i] = ax;
       P.ay[i] = ay;
       P.az[i] = az;
+      // the packed row of the energy sums, whole (one cache line written once)
+      if (P.qa) P.qa[i] = AccIn{ax, ay, az, aox, aoy, aoz, P.m[i], 0.0};
       P.B[i] = B;
       P.mumax[i] = mumax;
       P.lone[i] = np == 0;
@@ -666,7 +670,7 @@ void energy_loop(const Solver::Ptrs& P, const PairConsts& K, const NeighbourGrid
   const AccIn* A = P.qa;
   constexpr bool pad = ASM != 2 && !IFC;
   const std::uint32_t dummy = std::uint32_t(P.nt);
-#pragma omp parallel for schedule(dynamic, 128)
+#pragma omp parallel for schedule(dynamic, 32)
   for (std::uint64_t i = P.lo; i < P.hi; ++i) {
     static thread_local std::vector<std::uint32_t> jl;
     if (!P.active[i]) {
@@ -1484,10 +1488,6 @@ void Solver::prepare(double dt) {
       r.s[0] = r.s[1] = r.s[2] = -pr;
       r.s[3] = r.s[4] = r.s[5] = 0.0;
     }
-    if (qa) { // the previous accelerations (the force loop adds the new ones)
-      AccIn& a = qa[i];
-      a.aox = P.ax[i], a.aoy = P.ay[i], a.aoz = P.az[i], a.m = P.m[i], a.pad = 0.0;
-    }
     if (qs) {
       for (int c = 0; c < 6; ++c)
         qs[i].R[c] = P.R[c][i];
@@ -1579,12 +1579,7 @@ void Solver::force_pass(double dt) {
   static std::atomic<std::uint64_t> passes{0}; // unique over all solvers (take_blocks' shares)
   const auto force = ftab[fx | general << 7];
   const auto energy = etab[(fx & 63) | general << 6];
-  auto new_accelerations = [&](std::uint64_t lo, std::uint64_t hi) { // into the packed rows
-    AccIn* qa = P.qa;
-#pragma omp parallel for schedule(static)
-    for (std::uint64_t i = lo; i < hi; ++i)
-      qa[i].ax = P.ax[i], qa[i].ay = P.ay[i], qa[i].az = P.az[i];
-  };
+
   // Slabs of whole cell layers along the slowest axis (one process, no ghost or mirror rows): a
   // slab's energy sums need the new accelerations of its own and the two next slabs only, so
   // they follow the force loop slab by slab, and the store of pair terms holds two slabs at a
@@ -1620,7 +1615,6 @@ void Solver::force_pass(double dt) {
       P.tpass = ++passes;
       pair_evals_ += force(P, K, grid_, mats_);
       need = std::max(need, used[k % 2]);
-      new_accelerations(P.lo, P.hi);
       if (k >= 1) {
         E = P;
         E.lo = slabs[k - 1], E.hi = slabs[k];
@@ -1654,7 +1648,6 @@ void Solver::force_pass(double dt) {
     pair_evals_ += force(P, K, grid_, mats_);
     if (initialised_ && scene_.run.any_wall_friction()) wall_friction(dt_);
     if (compatible_) {
-      new_accelerations(0, P.n);
       refresh_ghosts(3);
       energy(P, K, grid_);
     }
