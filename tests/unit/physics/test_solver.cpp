@@ -512,12 +512,18 @@ TEST(Solver, CellsAreSortedWithTheAxisOfMostLayersSlowest) {
 // The compatible energy update's second pass takes the pair terms the force pass stored
 // (run.store_pair_terms) or computes them again: the same values either way, so the same bits,
 // also when the store is too small for every particle (those beyond it are recomputed).
-TEST(Solver, StoredPairTermsGiveIdenticalResults) {
+// The impact of the pair-term store tests, with the store on (first) and off.
+static std::pair<Scene, Scene> store_scenes() {
   const std::string ph =
       "strength = true\nfailure = true\nartificial_stress = { epsilon = 0.3, n = 4 }\n";
-  Scene on = parse_scene(base_scene(ph, "end_time = 1\nquiet_skipping = false"), "t");
-  Scene off = parse_scene(
-      base_scene(ph, "end_time = 1\nquiet_skipping = false\nstore_pair_terms = false"), "t");
+  return {
+      parse_scene(base_scene(ph, "end_time = 1\nquiet_skipping = false"), "t"),
+      parse_scene(base_scene(ph, "end_time = 1\nquiet_skipping = false\nstore_pair_terms = false"),
+                  "t")};
+}
+
+TEST(Solver, StoredPairTermsGiveIdenticalResults) {
+  const auto [on, off] = store_scenes();
   Solver a(on, sphere_on_plate(2.5e-4));
   Solver b(off, sphere_on_plate(2.5e-4));
   Solver c(on, sphere_on_plate(2.5e-4));
@@ -541,11 +547,7 @@ TEST(Solver, StoredPairTermsGiveIdenticalResults) {
 // once its neighbours' accelerations are known, the store holding two slabs): the same results as
 // the whole pass and as no store at all, with less store.
 TEST(Solver, SlabbedEnergySumsGiveIdenticalResults) {
-  const std::string ph =
-      "strength = true\nfailure = true\nartificial_stress = { epsilon = 0.3, n = 4 }\n";
-  Scene on = parse_scene(base_scene(ph, "end_time = 1\nquiet_skipping = false"), "t");
-  Scene off = parse_scene(
-      base_scene(ph, "end_time = 1\nquiet_skipping = false\nstore_pair_terms = false"), "t");
+  const auto [on, off] = store_scenes();
   Solver whole(on, sphere_on_plate(2.5e-4));
   Solver slabs(on, sphere_on_plate(2.5e-4));
   Solver none(off, sphere_on_plate(2.5e-4));
