@@ -170,6 +170,17 @@ template <bool STR, int ASM, bool PER, bool IFC> struct PairTerm {
   }
 };
 
+// Whether a particle's state moves with its rates (the kicks, the prediction): disturbed, or
+// accelerated; an undisturbed particle's other rates are all zero.
+inline bool has_rates(bool disturbed, double ax, double ay, double az) {
+  return disturbed || ax != 0.0 || ay != 0.0 || az != 0.0;
+}
+// h advanced by dt of its rate, within [lo, hi] h0 (variable h).
+inline double advance_h(const Solver::Ptrs& P, std::uint64_t i, double h, double dt, double lo,
+                        double hi) {
+  return std::clamp(h + dt * P.dh[i], lo * P.h0[i], hi * P.h0[i]);
+}
+
 template <bool PER> inline void min_image(const PairConsts& K, double& dx, double& dy, double& dz) {
   if constexpr (PER) {
     if (K.L[0] > 0) dx -= K.L[0] * std::nearbyint(dx / K.L[0]);
@@ -427,8 +438,7 @@ std::uint64_t force_loop(const Solver::Ptrs& P, const PairConsts& K, const Neigh
       const double hi = qi.h, rhoi = qi.rho;
       // As Solver::prepare decides which particles' state it advances to the prediction.
       const double aox = P.ax[i], aoy = P.ay[i], aoz = P.az[i]; // the previous accelerations
-      const bool moving =
-          STR && K.h2 > 0.0 && (P.disturbed[i] || aox != 0.0 || aoy != 0.0 || aoz != 0.0);
+      const bool moving = STR && K.h2 > 0.0 && has_rates(P.disturbed[i], aox, aoy, aoz);
       const std::uint32_t np = compact_list<PER, pad>(Q, K, lst[i], cnt[i], qi, dummy, jl,
                                                       P.smask ? P.smask + P.smask_off[i] : nullptr);
       const std::uint32_t* J = jl.data();
@@ -1351,8 +1361,8 @@ bool Solver::needs_rebuild(double dt) const {
     const double dx = P.x[i] - P.xr[i] - c[0], dy = P.y[i] - P.yr[i] - c[1],
                  dz = P.z[i] - P.zr[i] - c[2];
     double hp = P.h[i]; // the h of the coming force pass (prepare)
-    if (vh && (P.disturbed[i] || P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0))
-      hp = std::clamp(hp + h2 * P.dh[i], hlo * P.h0[i], hhi * P.h0[i]);
+    if (vh && has_rates(P.disturbed[i], P.ax[i], P.ay[i], P.az[i]))
+      hp = advance_h(P, i, hp, h2, hlo, hhi);
     const double room = P.rl[i] - hp; // what is left of the half skin
     if (!(room > 0.0) || dx * dx + dy * dy + dz * dz > room * room) need = true;
   }
@@ -1417,8 +1427,7 @@ void Solver::prepare(double dt) {
   for (std::uint64_t i = 0; i < P.n; ++i) {
     // The predicted state at the force evaluation: the half-kicked state (step) advanced by the
     // other half kick with the same rates, for the particles that have any.
-    const bool moving =
-        kick && (P.disturbed[i] || P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0);
+    const bool moving = kick && has_rates(P.disturbed[i], P.ax[i], P.ay[i], P.az[i]);
     double vpx = P.vx[i], vpy = P.vy[i], vpz = P.vz[i], ep = P.e[i], rhop = P.rho[i];
     double hp = P.h[i];
     double Sp[6] = {0, 0, 0, 0, 0, 0};
@@ -1431,7 +1440,7 @@ void Solver::prepare(double dt) {
       vpz += h2 * P.az[i];
       ep += h2 * P.erate[i];
       rhop = std::max(rhop + h2 * P.drho[i], rho_floor_[P.mat[i]]);
-      if (vh) hp = std::clamp(hp + h2 * P.dh[i], hlo * P.h0[i], hhi * P.h0[i]);
+      if (vh) hp = advance_h(P, i, hp, h2, hlo, hhi);
       if (str)
         for (int c = 0; c < 6; ++c)
           Sp[c] += h2 * P.dS[c][i];
@@ -1625,12 +1634,7 @@ void Solver::force_pass(double dt) {
     E = P;
     E.lo = slabs[slabs.size() - 2], E.hi = slabs.back();
     energy(E, K, grid_);
-    // room for the largest slab of the next pass (1/8 more) in each half, within the budget
-    if (need > half && 2 * half < tstore_budget_) {
-      const std::uint64_t want = std::min(need + need / 8, tstore_budget_ / 2);
-      std::vector<PairT>().swap(tst_);
-      tst_.resize(2 * want);
-    }
+    grow_store(need, 2); // room for the largest slab of the next pass in each half
   } else {
     P.lo = 0, P.hi = P.n;
     if (store) {
@@ -1651,16 +1655,18 @@ void Solver::force_pass(double dt) {
       refresh_ghosts(3);
       energy(P, K, grid_);
     }
-    if (store) { // room for all of the next pass (1/8 more), within the memory budget
-      const std::uint64_t need = tnext_;
-      if (need > tst_.size() && tst_.size() < tstore_budget_) {
-        const std::uint64_t want = std::min(need + need / 8, tstore_budget_);
-        std::vector<PairT>().swap(tst_);
-        tst_.resize(want);
-      }
-    }
+    if (store) grow_store(tnext_, 1); // room for all of the next pass
   }
   check_finite_rates();
+}
+
+void Solver::grow_store(std::uint64_t need, std::uint64_t parts) {
+  // parts equal parts of `need` blocks each and 1/8 more, within the memory budget
+  if (need * parts > tst_.size() && tst_.size() < tstore_budget_) {
+    const std::uint64_t want = std::min(need + need / 8, tstore_budget_ / parts);
+    std::vector<PairT>().swap(tst_);
+    tst_.resize(parts * want);
+  }
 }
 
 void Solver::limit_pair_store(std::uint64_t bytes) {
@@ -1804,8 +1810,7 @@ void Solver::post_kick2(double dt) {
     P.e[i] += h2 * de2;
     P.rho[i] = std::max(P.rho[i] + h2 * P.drho[i], rho_floor_[P.mat[i]]);
     if (vh) {
-      double hn = P.h[i] + h2 * P.dh[i];
-      P.h[i] = std::clamp(hn, hlo * P.h0[i], hhi * P.h0[i]);
+      P.h[i] = advance_h(P, i, P.h[i], h2, hlo, hhi);
     }
     bool dist =
         ax != 0.0 || ay != 0.0 || az != 0.0 || P.drho[i] != 0.0 || de2 != 0.0 || P.p[i] != 0.0;
@@ -1894,7 +1899,7 @@ void Solver::step() {
 #pragma omp parallel for schedule(static) firstprivate(R)
   for (std::uint64_t i = 0; i < R.n; ++i) {
     const double ax = R.ax[i], ay = R.ay[i], az = R.az[i];
-    if (R.disturbed[i] || ax != 0.0 || ay != 0.0 || az != 0.0) {
+    if (has_rates(R.disturbed[i], ax, ay, az)) {
       const double vbx = R.vx[i] + q4 * ax, vby = R.vy[i] + q4 * ay, vbz = R.vz[i] + q4 * az;
       double de1 = compatible_ ? 0.5 * (-(vbx * ax + vby * ay + vbz * az) + R.Q[i] + q4 * R.Cc[i])
                                : R.erate[i];
@@ -1906,8 +1911,8 @@ void Solver::step() {
       R.e[i] += h2 * de1;
       R.rho[i] = std::max(R.rho[i] + h2 * R.drho[i], rho_floor_[R.mat[i]]);
       if (vh)
-        R.h[i] = std::clamp(R.h[i] + h2 * R.dh[i], scene_.physics.h_min_factor * R.h0[i],
-                            scene_.physics.h_max_factor * R.h0[i]);
+        R.h[i] =
+            advance_h(R, i, R.h[i], h2, scene_.physics.h_min_factor, scene_.physics.h_max_factor);
       if (str)
         for (int c = 0; c < 6; ++c)
           R.S[c][i] += h2 * R.dS[c][i];

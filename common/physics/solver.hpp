@@ -233,6 +233,9 @@ private:
   std::uint64_t tstore_budget_ = 0; ///< most blocks tst_ may take (a share of the memory)
   std::uint64_t tnext_ = 0;         ///< blocks of tst_ handed out in this pass
   std::uint64_t slab_min_ = kSlabMin, last_slabs_ = 0;
+  /// Grows the store of pair terms to `parts` parts of `need` blocks (and 1/8 more), within the
+  /// budget, when it is smaller (force_pass: the whole pass, or each of the two slabs' halves).
+  void grow_store(std::uint64_t need, std::uint64_t parts);
 
 public:
   ~Solver();

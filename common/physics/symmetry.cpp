@@ -158,6 +158,12 @@ void Solver::refresh_mirrors(int round) {
     for (std::uint64_t g = 0; g < k; ++g)
       P.disturbed[n0 + g] = P.disturbed[src[g]];
   } else if (round == 2) { // the packed rows (Solver::prepare), reflected
+    // A symmetric tensor (xx, yy, zz, xy, xz, yz) reflected along the mask's axes: the diagonal
+    // is unchanged, a shear component changes sign when one of its two axes is reflected.
+    auto reflect_tensor = [](double* t, int m) {
+      for (int c = 3; c < 6; ++c)
+        if (((m >> kTa[c]) ^ (m >> kTb[c])) & 1) t[c] = -t[c];
+    };
     copy(P.p);
     double p2[3];
     for (int a = 0; a < 3; ++a)
@@ -172,13 +178,11 @@ void Solver::refresh_mirrors(int round) {
       double* vel[3] = {&r.vx, &r.vy, &r.vz};
       for (int a = 0; a < 3; ++a)
         if (m >> a & 1) *pos[a] = p2[a] - *pos[a], *vel[a] = -*vel[a];
-      for (int t = 3; t < 6; ++t) // the diagonal of a reflected tensor is unchanged
-        if (((m >> kTa[t]) ^ (m >> kTb[t])) & 1) r.s[t] = -r.s[t];
+      reflect_tensor(r.s, m);
       q[n0 + g] = r;
       if (qs) {
         AsIn u = qs[src[g]];
-        for (int t = 3; t < 6; ++t)
-          if (((m >> kTa[t]) ^ (m >> kTb[t])) & 1) u.R[t] = -u.R[t];
+        reflect_tensor(u.R, m);
         qs[n0 + g] = u;
       }
     }
