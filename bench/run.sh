@@ -44,7 +44,8 @@ run_case "(a) 2 threads, standard energy" "$HERE/impact.toml" --threads 2 --set 
 # ranks (bench/lammps: Tait EOS and ideal plasticity, its own time step), when a LAMMPS with the
 # MACHDYN package is found ($LMP, else /opt/lammps-smd/bin/lmp; bench/lammps/build.sh builds one).
 LMP=${LMP:-/opt/lammps-smd/bin/lmp}
-if [[ -x $LMP && $("$LMP" -h 2>/dev/null) == *MACHDYN* ]]; then
+have_lmp() { [[ -x $LMP && $("$LMP" -h 2>/dev/null) == *MACHDYN* ]]; }
+if have_lmp; then
   for np in 2 1; do
     (cd "$HERE/lammps" && mpirun --allow-run-as-root -np $np "$LMP" -in impact.in -log none) > "$T/lmp" 2>&1
     read -r owall ops < "$T/ours$np"
@@ -70,6 +71,20 @@ for n in ${BENCH_SIZES:-1e5 1e6}; do
     --set run.quiet_skipping=false \
     --set "body.plate.shape.min=[\"-$side mm\", \"-$side mm\", \"-1.6 mm\"]" \
     --set "body.plate.shape.max=[\"$side mm\", \"$side mm\", \"0 mm\"]"
+  # The peer on the same widened plate (its lattice puts 501 instead of 500 particles on a row
+  # when 2 side / 0.4 mm is even): loop time and the sum of both ranks' peak RSS.
+  if have_lmp; then
+    read -r owall ops < "$T/last"
+    (cd "$HERE/lammps" && mpirun --allow-run-as-root -np 2 /usr/bin/time -f "peak-rss-kb %M" \
+      "$LMP" -in impact.in -log none -var side "$side" -var steps 40) > "$T/lmp" 2>&1
+    awk -v ops="$ops" -v label="(b) ~$n LAMMPS SMD, 2 ranks" '
+      /^peak-rss-kb/ { kb += $2 }
+      /Loop time/ { wall = $4; steps = $(NF-4); n = $(NF-1) }
+      END { lps = n * steps / wall
+        printf "%-34s %9d particles %6d steps %8.1f s  %9.3g particle-steps/s  %6.0f B/particle (both ranks peak RSS)\n",
+          label, n, steps, wall, lps, kb * 1024 / n
+        printf "%-34s ours (stepping) / LAMMPS (loop): %.2fx per particle-step\n", "", ops / lps }' "$T/lmp"
+  fi
 done
 echo
 echo "== (c) cost of each effect (24,676 particles, 300 steps) =="

@@ -421,17 +421,17 @@ void NeighbourGrid::build_slices(const void* frame, const double* x, const doubl
 std::uint32_t* NeighbourGrid::Arena::take(std::size_t n, std::size_t block) {
   while (cur < blocks.size() && used + n > blocks[cur].size) {
     if (used == 0 && blocks[cur].size < n) { // a reused block too small for one list
-      blocks[cur].p.reset();
+      ColumnVec<std::uint32_t>().swap(blocks[cur].p);
       blocks[cur].size = 0;
     }
     ++cur, used = 0;
   }
   if (cur == blocks.size()) {
     const std::size_t s = std::max(n, block);
-    blocks.push_back({std::make_unique_for_overwrite<std::uint32_t[]>(s), s});
+    blocks.push_back({ColumnVec<std::uint32_t>(s), s});
     used = 0;
   }
-  return blocks[cur].p.get() + used;
+  return blocks[cur].p.data() + used;
 }
 
 std::uint64_t NeighbourGrid::memory_bytes() const {

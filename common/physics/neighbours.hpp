@@ -2,6 +2,8 @@
 // bounding box) of cell size >= cutoff, particles sorted by cell for locality, and full
 // neighbour lists (no fixed per-particle limit). Periodic axes wrap.
 #pragma once
+#include "common/core/column_alloc.hpp"
+
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -25,7 +27,7 @@ class NeighbourGrid {
 public:
   /// `block_entries`: the size of the blocks the lists are written into (a list longer than a
   /// block gets a block of its own); small values are for tests.
-  explicit NeighbourGrid(std::size_t block_entries = std::size_t(1) << 18)
+  explicit NeighbourGrid(std::size_t block_entries = std::size_t(1) << 19)
       : block_(block_entries) {}
 
   /// Sort key order for particles: by cell (the axes in the order `axes`, by default z, y, x
@@ -78,7 +80,7 @@ private:
   // (which never reads the old lists), so a rebuild does not hold old and new lists at once and
   // never copies them; each list is contiguous in one block.
   struct Block {
-    std::unique_ptr<std::uint32_t[]> p;
+    ColumnVec<std::uint32_t> p; // 2 MiB and more: in huge pages (column_alloc.hpp)
     std::size_t size = 0;
   };
   struct Arena {

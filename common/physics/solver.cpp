@@ -1664,7 +1664,7 @@ void Solver::grow_store(std::uint64_t need, std::uint64_t parts) {
   // parts equal parts of `need` blocks each and 1/8 more, within the memory budget
   if (need * parts > tst_.size() && tst_.size() < tstore_budget_) {
     const std::uint64_t want = std::min(need + need / 8, tstore_budget_ / parts);
-    std::vector<PairT>().swap(tst_);
+    ColumnVec<PairT>().swap(tst_);
     tst_.resize(parts * want);
   }
 }
@@ -1672,7 +1672,7 @@ void Solver::grow_store(std::uint64_t need, std::uint64_t parts) {
 void Solver::limit_pair_store(std::uint64_t bytes) {
   tstore_budget_ = std::min<std::uint64_t>(bytes / sizeof(PairT), kNoStore - 1);
   if (tst_.size() > tstore_budget_) {
-    std::vector<PairT>().swap(tst_);
+    ColumnVec<PairT>().swap(tst_);
     tst_.resize(tstore_budget_);
   }
 }

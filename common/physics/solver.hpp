@@ -222,14 +222,14 @@ public:
   struct Ptrs; ///< raw column pointers for the pair loops (solver.cpp)
 private:
   std::unique_ptr<Ptrs> p_;
-  std::vector<PairIn> pk_; ///< packed pair-loop inputs (solver_ptrs.hpp), rebuilt each pass
-  std::vector<AccIn> pka_; ///< packed accelerations for the compatible energy pass
-  std::vector<AsIn> pks_;  ///< packed artificial stress (with it on)
-  std::vector<std::uint64_t> smask_;            ///< kernel-support bits of the list entries (Ptrs)
-  std::vector<std::uint32_t> smask_off_;        ///< each particle's first word in smask_
+  ColumnVec<PairIn> pk_;           ///< packed pair-loop inputs (solver_ptrs.hpp), rebuilt each pass
+  ColumnVec<AccIn> pka_;           ///< packed accelerations for the compatible energy pass
+  ColumnVec<AsIn> pks_;            ///< packed artificial stress (with it on)
+  ColumnVec<std::uint64_t> smask_; ///< kernel-support bits of the list entries (Ptrs)
+  ColumnVec<std::uint32_t> smask_off_;          ///< each particle's first word in smask_
   std::uint64_t smask_gen_ = ~std::uint64_t(0); ///< the list build smask_off_ was made for
-  std::vector<PairT> tst_;          ///< stored pair terms of the compatible energy update (Ptrs)
-  std::vector<std::uint32_t> toff_; ///< each particle's first block in tst_ (or kNoStore)
+  ColumnVec<PairT> tst_;            ///< stored pair terms of the compatible energy update (Ptrs)
+  ColumnVec<std::uint32_t> toff_;   ///< each particle's first block in tst_ (or kNoStore)
   std::uint64_t tstore_budget_ = 0; ///< most blocks tst_ may take (a share of the memory)
   std::uint64_t tnext_ = 0;         ///< blocks of tst_ handed out in this pass
   std::uint64_t slab_min_ = kSlabMin, last_slabs_ = 0;
