@@ -75,10 +75,13 @@ for n in ${BENCH_SIZES:-1e5 1e6}; do
   # when 2 side / 0.4 mm is even): loop time and the sum of both ranks' peak RSS.
   if have_lmp; then
     read -r owall ops < "$T/last"
-    (cd "$HERE/lammps" && mpirun --allow-run-as-root -np 2 /usr/bin/time -f "peak-rss-kb %M" \
+    # Each rank's peak into its own file (two ranks' lines on one stderr can interleave).
+    rm -f "$T"/rss.*
+    (cd "$HERE/lammps" && mpirun --allow-run-as-root -np 2 sh -c \
+      '/usr/bin/time -f %M -o "$0.$OMPI_COMM_WORLD_RANK" "$@"' "$T/rss" \
       "$LMP" -in impact.in -log none -var side "$side" -var steps 40) > "$T/lmp" 2>&1
-    awk -v ops="$ops" -v label="(b) ~$n LAMMPS SMD, 2 ranks" '
-      /^peak-rss-kb/ { kb += $2 }
+    kb=$(cat "$T"/rss.* | awk '{ s += $1 } END { print s }')
+    awk -v ops="$ops" -v kb="$kb" -v label="(b) ~$n LAMMPS SMD, 2 ranks" '
       /Loop time/ { wall = $4; steps = $(NF-4); n = $(NF-1) }
       END { lps = n * steps / wall
         printf "%-34s %9d particles %6d steps %8.1f s  %9.3g particle-steps/s  %6.0f B/particle (both ranks peak RSS)\n",
