@@ -38,7 +38,12 @@ asan:
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_SANITIZE=ON
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
-	  ctest --output-on-failure -j $(JOBS) --label-exclude long
+	  ctest --output-on-failure -j $(JOBS) --label-exclude '^(long|mpi)$$'
+# Open MPI keeps allocations past MPI_Finalize, some in plug-ins it unloads: keep them loaded and
+# unwind fully so that the suppressions can name them (tests/lsan.supp).
+	cd build-asan && OMPI_MCA_mca_base_component_disable_dlclose=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:fast_unwind_on_malloc=0 \
+	  ctest --output-on-failure --label-regex '^mpi$$'
 
 format:
 	find common foamgen sphsolve sphpost tests bench -name '*.[ch]pp' | xargs clang-format -i
