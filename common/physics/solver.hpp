@@ -111,7 +111,7 @@ public:
   static constexpr int kSkinSteps = 8, kSkinCapTenths = 12;
   /// Slabs of the force and energy loops (force_pass): at least kSlabMin particles, and at most
   /// kSlabsMax of them.
-  static constexpr std::uint64_t kSlabMin = 4096, kSlabsMax = 64;
+  static constexpr std::uint64_t kSlabMin = 4096, kSlabsMax = 1024;
   /// The lists' reference motion (m/s; the median velocity at the last build) and its
   /// displacement since then (m): the skins are sized, and displacements measured, against it.
   const std::array<double, 3>& list_reference_velocity() const { return ref_v_; }
