@@ -126,6 +126,10 @@ TEST(ParticleStore, LargeColumnsAreMarkedForHugePages) {
   std::string m;
   if (!std::getline(mode, m) || m.find("[never]") != std::string::npos)
     GTEST_SKIP() << "transparent huge pages off or absent on this machine";
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("THP_enabled:", 0) == 0 && std::stoi(line.substr(12)) == 0)
+      GTEST_SKIP() << "transparent huge pages disabled for this process (prctl)";
   ColumnVec<double> big(std::size_t(1) << 20); // 8 MiB
   ColumnVec<double> small(1000);
   const auto a = reinterpret_cast<std::uintptr_t>(big.data());
