@@ -8,7 +8,6 @@
 #include <bit>
 #include <cmath>
 #include <limits>
-#include <memory>
 #include <numeric>
 #include <omp.h>
 #include <string>
@@ -419,19 +418,16 @@ void NeighbourGrid::build_slices(const void* frame, const double* x, const doubl
 }
 
 std::uint32_t* NeighbourGrid::Arena::take(std::size_t n, std::size_t block) {
-  while (cur < blocks.size() && used + n > blocks[cur].size) {
-    if (used == 0 && blocks[cur].size < n) { // a reused block too small for one list
-      ColumnVec<std::uint32_t>().swap(blocks[cur].p);
-      blocks[cur].size = 0;
-    }
+  while (cur < blocks.size() && used + n > blocks[cur].size()) {
+    if (used == 0 && blocks[cur].size() < n) // a reused block too small for one list
+      Block().swap(blocks[cur]);
     ++cur, used = 0;
   }
   if (cur == blocks.size()) {
-    const std::size_t s = std::max(n, block);
-    blocks.push_back({ColumnVec<std::uint32_t>(s), s});
+    blocks.emplace_back(std::max(n, block));
     used = 0;
   }
-  return blocks[cur].p.data() + used;
+  return blocks[cur].data() + used;
 }
 
 std::uint64_t NeighbourGrid::memory_bytes() const {
@@ -441,7 +437,7 @@ std::uint64_t NeighbourGrid::memory_bytes() const {
                     sj_.capacity() * 4;
   for (const Arena& a : arenas_)
     for (const Block& k : a.blocks)
-      b += k.size * 4;
+      b += k.size() * 4;
   return b;
 }
 

@@ -6,7 +6,6 @@
 
 #include <array>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 namespace sph {
@@ -79,10 +78,7 @@ private:
   // The lists live in blocks owned by the thread that wrote them, reused by the next build
   // (which never reads the old lists), so a rebuild does not hold old and new lists at once and
   // never copies them; each list is contiguous in one block.
-  struct Block {
-    ColumnVec<std::uint32_t> p; // 2 MiB and more: in huge pages (column_alloc.hpp)
-    std::size_t size = 0;
-  };
+  using Block = ColumnVec<std::uint32_t>; // 2 MiB and more: in huge pages (column_alloc.hpp)
   struct Arena {
     std::vector<Block> blocks;
     std::size_t cur = 0, used = 0;

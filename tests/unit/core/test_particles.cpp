@@ -118,10 +118,11 @@ TEST(ParticleStore, LargeColumnsStartAtDifferentPageOffsets) {
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(ps.u8("small")) % 64, 0u);
 }
 
-// Columns of 2 MiB and more lie in memory aligned to 2 MiB (so the stagger is their only offset
+// Arrays of 2 MiB and more lie in memory aligned to 2 MiB (so the stagger is their only offset
 // within a huge page) and marked for transparent huge pages: the kernel reports the mapping as
-// eligible (/proc/self/smaps, "THPeligible") wherever huge pages are not switched off.
-TEST(ParticleStore, LargeColumnsAreMarkedForHugePages) {
+// eligible (/proc/self/smaps, "THPeligible"). In the kernel's "madvise" mode (this project's
+// hosts) only the mark makes it so; in "always" mode only the alignment is tested.
+TEST(ColumnAllocator, LargeArraysAreMarkedForHugePages) {
   std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string m;
   if (!std::getline(mode, m) || m.find("[never]") != std::string::npos)
@@ -131,26 +132,19 @@ TEST(ParticleStore, LargeColumnsAreMarkedForHugePages) {
     if (line.rfind("THP_enabled:", 0) == 0 && std::stoi(line.substr(12)) == 0)
       GTEST_SKIP() << "transparent huge pages disabled for this process (prctl)";
   ColumnVec<double> big(std::size_t(1) << 20); // 8 MiB
-  ColumnVec<double> small(1000);
   const auto a = reinterpret_cast<std::uintptr_t>(big.data());
   EXPECT_EQ(a % 64, 0u);
   EXPECT_LT(a % detail::kHugePage, 2 * detail::kColPage);
-  // The smaps entry of the mapping holding big.data(): its THPeligible line.
-  auto eligible = [](std::uintptr_t p) {
-    std::ifstream s("/proc/self/smaps");
-    std::string line;
-    bool inside = false;
-    while (std::getline(s, line)) {
-      unsigned long lo = 0, hi = 0;
-      if (std::sscanf(line.c_str(), "%lx-%lx ", &lo, &hi) == 2 && line.find(':') > 8) {
-        inside = p >= lo && p < hi;
-        continue;
-      }
-      if (inside && line.rfind("THPeligible:", 0) == 0) return std::stoi(line.substr(12));
-    }
-    return -1;
-  };
-  EXPECT_EQ(eligible(a), 1);
-  big[0] = 1.0, big.back() = 2.0;
-  EXPECT_EQ(big[0] + big.back(), 3.0);
+  // The THPeligible line of the smaps entry of the mapping holding big.data().
+  int eligible = -1;
+  std::ifstream smaps("/proc/self/smaps");
+  bool inside = false;
+  for (std::string line; eligible < 0 && std::getline(smaps, line);) {
+    unsigned long lo = 0, hi = 0;
+    if (std::sscanf(line.c_str(), "%lx-%lx ", &lo, &hi) == 2)
+      inside = a >= lo && a < hi; // a mapping's first line
+    else if (inside && line.rfind("THPeligible:", 0) == 0)
+      eligible = std::stoi(line.substr(12));
+  }
+  EXPECT_EQ(eligible, 1);
 }

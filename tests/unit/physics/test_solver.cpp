@@ -509,9 +509,6 @@ TEST(Solver, CellsAreSortedWithTheAxisOfMostLayersSlowest) {
   EXPECT_EQ(axes_of({1e-3, 6e-3, 3e-3}), (CellAxes{1, 2, 0}));
 }
 
-// The compatible energy update's second pass takes the pair terms the force pass stored
-// (run.store_pair_terms) or computes them again: the same values either way, so the same bits,
-// also when the store is too small for every particle (those beyond it are recomputed).
 // The impact of the pair-term store tests, with the store on (first) and off.
 static std::pair<Scene, Scene> store_scenes() {
   const std::string ph =
@@ -522,6 +519,9 @@ static std::pair<Scene, Scene> store_scenes() {
                   "t")};
 }
 
+// The compatible energy update's second pass takes the pair terms the force pass stored
+// (run.store_pair_terms) or computes them again: the same values either way, so the same bits,
+// also when the store is too small for every particle (those beyond it are recomputed).
 TEST(Solver, StoredPairTermsGiveIdenticalResults) {
   const auto [on, off] = store_scenes();
   Solver a(on, sphere_on_plate(2.5e-4));
