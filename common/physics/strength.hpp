@@ -171,10 +171,11 @@ inline double radial_return(SymTensor3& S, double Y, double G) {
 /// kept inside that bracket (bisection where a step leaves it), from the previous step's rate
 /// `rate_guess`. The Y_max cap and melting (Y = 0, G = 0) are handled as in radial_return.
 /// Other strength kinds, C = 0 or dt <= 0: the rate-free radial return (rate = dp/dt).
-/// `scale`, if given, receives the factor S was multiplied by (1 when elastic).
+/// `scale`, if given, receives the factor S was multiplied by (1 when elastic); `evals`, if
+/// given, is raised by the residual evaluations of the Johnson-Cook rate root (for its tests).
 inline double return_map(SymTensor3& S, const StrengthParams& q, double eps_p, double T, double Tm,
                          double G, double dt, double rate_guess, double* rate,
-                         double* scale = nullptr) {
+                         double* scale = nullptr, int* evals = nullptr) {
   *rate = 0.0;
   if (scale) *scale = 1.0;
   const double seq = von_mises(S);
@@ -206,13 +207,18 @@ inline double return_map(SymTensor3& S, const StrengthParams& q, double eps_p, d
       else
         hi = d;
       if (gd == 0.0 || hi - lo <= 1e-14 * hi) break;
+      if (evals) ++*evals;
       const bool capped = q.Y_max > 0.0 && Yd >= q.Y_max;
       const double dY = (!capped && d / dt > q.eps_dot0) ? (Yd - q.za_c0) * c4T / d : 0.0;
-      double dn = d + gd / (G3 + dY);
+      // As for Johnson-Cook below: g is convex in d and concave in ln d (for c4 T < 1), so a
+      // step in d from the left and one in ln d from the right keep to their sides.
+      double dn = gd > 0.0 ? d + gd / (G3 + dY) : d * std::exp(gd / (d * (G3 + dY)));
+      if (std::abs(dn - d) <= 1e-13 * d) {
+        if (dn > lo && dn < hi) d = dn;
+        break;
+      }
       if (!(dn > lo && dn < hi)) dn = 0.5 * (lo + hi);
-      const bool done = std::abs(dn - d) <= 1e-13 * d;
       d = dn;
-      if (done) break;
     }
     const double Y = za_yield(q, eps_p, d / dt, T, Tm);
     if (scale) *scale = Y / seq;
@@ -228,21 +234,31 @@ inline double return_map(SymTensor3& S, const StrengthParams& q, double eps_p, d
     double Y = K;
     d = d1;
     if (d1 > tau) {
+      // g is convex in d and concave in u = ln(d/tau). Left of the root (g > 0) a Newton step
+      // in d, right of it (g < 0) a Newton step in u (d <- d exp(g/(3G d + KC))): each lands on
+      // its own side of the root, so the iterates approach it from one side without overshoot
+      // (a step in d from the right overshoots below tau, which took ~10 bisections). Bisection
+      // is kept for steps that rounding puts outside the bracket.
       double lo = tau, hi = d1; // g(lo) > 0 >= g(hi)
       d = std::clamp(rate_guess * dt, lo, hi);
       if (!(d > lo)) d = 0.5 * (lo + hi);
       for (int it = 0; it < 60; ++it) {
         const double g = seq - G3 * d - K - KC * std::log(d / tau);
+        if (evals) ++*evals;
         if (g > 0.0)
           lo = d;
         else
           hi = d;
         if (g == 0.0 || hi - lo <= 1e-14 * hi) break;
-        double dn = d + g / (G3 + KC / d); // Newton: g' = -(3G + KC/d)
+        double dn = g > 0.0 ? d + g / (G3 + KC / d) : d * std::exp(g / (G3 * d + KC));
+        // Converged: the step is at the rounding of g (tested before the bracket, which the
+        // iterate itself bounds: a step that rounds to d must not be taken for one outside it).
+        if (std::abs(dn - d) <= 1e-13 * d) {
+          if (dn > lo && dn < hi) d = dn;
+          break;
+        }
         if (!(dn > lo && dn < hi)) dn = 0.5 * (lo + hi);
-        const bool done = std::abs(dn - d) <= 1e-13 * d;
         d = dn;
-        if (done) break;
       }
       Y = K * (1.0 + q.C * std::log(d / tau));
       if (q.Y_max > 0.0 && Y > q.Y_max) { // capped: sigma_eq - 3G dp = Y_max

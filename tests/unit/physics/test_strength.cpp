@@ -274,7 +274,7 @@ TEST(Strength, ReturnMapSolvesTheRateDependentFlowStress) {
   std::uniform_real_distribution<double> lg(-10.0, -6.0), over(1.0, 4.0), ep(0.0, 2.0);
   const StrengthParams q = al_jc();
   const double G = q.G;
-  int rated = 0;
+  int rated = 0, max_near = 0, max_far = 0, max_cold = 0;
   for (int k = 0; k < 500; ++k) {
     const double dt = std::pow(10.0, lg(g)), eps_p = ep(g), T = 293 + 100 * ep(g);
     const double K = jc_yield(q, eps_p, 0.0, T);
@@ -299,10 +299,32 @@ TEST(Strength, ReturnMapSolvesTheRateDependentFlowStress) {
     // A guess from the previous step changes nothing but the iterations.
     SymTensor3 S2 = S0;
     double rate2 = 0.0;
-    const double d2 = return_map(S2, q, eps_p, T, G, dt, 3.7 * rate, &rate2);
+    int ev_far = 0;
+    const double d2 =
+        return_map(S2, q, eps_p, T, q.T_melt, G, dt, 3.7 * rate, &rate2, nullptr, &ev_far);
     EXPECT_NEAR(d2, d, 1e-12 * d);
+    // A guess near the root (the previous step's rate in a steady flow) needs a few residuals,
+    // from either side; a cold start or a far guess some more, never a long bisection.
+    for (double f : {0.98, 1.02}) {
+      SymTensor3 S3 = S0;
+      int ev = 0;
+      const double d3 =
+          return_map(S3, q, eps_p, T, q.T_melt, G, dt, f * rate, &rate2, nullptr, &ev);
+      EXPECT_NEAR(d3, d, 1e-12 * d);
+      if (rate > q.eps_dot0) max_near = std::max(max_near, ev);
+    }
+    if (rate > q.eps_dot0) max_far = std::max(max_far, ev_far);
+    SymTensor3 S4 = S0;
+    int ev_cold = 0;
+    return_map(S4, q, eps_p, T, q.T_melt, G, dt, 0.0, &rate2, nullptr, &ev_cold);
+    max_cold = std::max(max_cold, ev_cold);
   }
   EXPECT_GT(rated, 400); // the rate term was active in nearly all of them
+  std::printf("residual evaluations: near guess %d, 3.7x guess %d, cold %d\n", max_near, max_far,
+              max_cold);
+  EXPECT_LE(max_near, 4);
+  EXPECT_LE(max_far, 8);
+  EXPECT_LE(max_cold, 12);
 }
 
 TEST(Strength, ReturnMapWithoutARateTermIsTheRadialReturn) {
@@ -562,4 +584,45 @@ TEST(Strength, SteadyShearFlowsAtTheZerilliArmstrongStressOfItsStrainRate) {
     EXPECT_NEAR(rate, eq, 2e-2 * eq) << "dt " << dt;
     EXPECT_GT(von_mises(S), za_yield(q, eps_p, 1.0, T, q.T_melt)); // the rate term counts
   }
+}
+
+TEST(Strength, ReturnMapSolvesTheZerilliArmstrongRateRootInAFewResiduals) {
+  // The ZA rate root against a bisection of sigma_eq - 3 G d = Y(eps_p, d/dt, T), from a cold
+  // start and from guesses on either side of the root (the previous step's rate).
+  std::mt19937_64 g(31);
+  std::uniform_real_distribution<double> lg(-10.0, -6.0), over(1.0, 4.0), ep(0.01, 2.0);
+  const StrengthParams q = cu_za();
+  int max_near = 0, max_cold = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double dt = std::pow(10.0, lg(g)), eps_p = ep(g), T = 293 + 300 * ep(g);
+    const double K = za_yield(q, eps_p, q.eps_dot0, T, q.T_melt);
+    SymTensor3 S = random_deviator(g, 1.0);
+    const double s0 = von_mises(S), seq = over(g) * K;
+    for (double* c : {&S.xx, &S.yy, &S.zz, &S.xy, &S.xz, &S.yz})
+      *c *= seq / s0;
+    const SymTensor3 S0 = S;
+    double lo = 0.0, hi = (seq - q.za_c0) / (3 * q.G);
+    for (int b = 0; b < 400; ++b) {
+      const double d = 0.5 * (lo + hi);
+      (seq - 3 * q.G * d - za_yield(q, eps_p, d / dt, T, q.T_melt) > 0.0 ? lo : hi) = d;
+    }
+    const double root = 0.5 * (lo + hi);
+    double rate = 0.0;
+    int ev = 0;
+    const double d = return_map(S, q, eps_p, T, q.T_melt, q.G, dt, 0.0, &rate, nullptr, &ev);
+    EXPECT_NEAR(d, root, 1e-9 * root);
+    EXPECT_NEAR(von_mises(S), seq - 3 * q.G * d, 1e-10 * seq);
+    max_cold = std::max(max_cold, ev);
+    for (double f : {0.98, 1.02}) {
+      SymTensor3 S2 = S0;
+      double r2 = 0.0;
+      int e2 = 0;
+      const double d2 = return_map(S2, q, eps_p, T, q.T_melt, q.G, dt, f * rate, &r2, nullptr, &e2);
+      EXPECT_NEAR(d2, d, 1e-12 * d);
+      max_near = std::max(max_near, e2);
+    }
+  }
+  std::printf("ZA residual evaluations: near guess %d, cold %d\n", max_near, max_cold);
+  EXPECT_LE(max_near, 6);
+  EXPECT_LE(max_cold, 10);
 }
