@@ -5,7 +5,10 @@
 // particles that lie within the list cutoff of its region. Regions, ownership (migration) and
 // ghost sets change only at a neighbour-list rebuild; between rebuilds the ghosts' fields are
 // refreshed in three rounds per step (state before the pass, pair-term fields after the
-// equation of state, accelerations for the compatible energy sums).
+// equation of state, accelerations for the compatible energy sums). Along periodic axes a
+// particle is a ghost of the ranks whose region's nearest periodic image is within the cutoff
+// (the lists and pair loops take the minimum image, as on one process); with symmetry planes
+// each rank mirrors its ghosts as well as its own particles (symmetry.cpp).
 //
 // Why the result equals one rank's bit for bit: every rate of a particle is a sum over its
 // neighbour list, and the list order depends only on cell and particle id (NeighbourGrid::build
@@ -102,12 +105,26 @@ std::vector<std::size_t> all_columns(const ParticleStore& ps) {
   return c;
 }
 
-double box_dist2(const std::array<double, 3>& lo, const std::array<double, 3>& hi, double x,
-                 double y, double z) {
+/// Squared distance from (x, y, z) to the box [lo, hi]; along a periodic axis of `per` to the
+/// nearest of the box's periodic images: the box clipped to the periodic box, the point inside
+/// that (wrapped at the list build), so the images one box length to either side are the only
+/// ones that can be nearer. The axes are independent, so the sum of each axis's nearest is the
+/// distance to the nearest image.
+double box_dist2(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                 const PeriodicBox& per, double x, double y, double z) {
   const double p[3] = {x, y, z};
   double d2 = 0;
   for (int a = 0; a < 3; ++a) {
-    const double d = std::max({0.0, lo[a] - p[a], p[a] - hi[a]});
+    double d = std::max({0.0, lo[a] - p[a], p[a] - hi[a]});
+    if (per.on[a]) {
+      const double l = std::max(lo[a], per.lo[a]), h = std::min(hi[a], per.hi[a]);
+      const double L = per.length(a);
+      d = kInf;
+      for (int k = -1; k <= 1; ++k) {
+        const double q = p[a] + double(k) * L;
+        d = std::min(d, std::max({0.0, l - q, q - h}));
+      }
+    }
     d2 += d * d;
   }
   return d2;
@@ -303,7 +320,8 @@ void Solver::make_ghosts(double cutoff) {
   for (std::uint64_t i = 0; i < P.n; ++i) {
     if (!skip_.empty() && skip_[i]) continue; // dormant: in no list anywhere
     for (int r = 0; r < np; ++r)
-      if (r != me && box_dist2(regions_[r].lo, regions_[r].hi, P.xr[i], P.yr[i], P.zr[i]) < c2)
+      if (r != me &&
+          box_dist2(regions_[r].lo, regions_[r].hi, box_, P.xr[i], P.yr[i], P.zr[i]) < c2)
         ghost_send_[r].push_back(std::uint32_t(i));
   }
   // What a ghost needs before the step's refreshes (refresh_ghosts) bring the rest: identity,

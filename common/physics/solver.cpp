@@ -206,7 +206,7 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
     start_fresh();
 }
 
-// The particle file's required columns, a particle at all, and what several ranks cannot run.
+// The particle file's required columns and a particle at all.
 void Solver::check_input() {
   const char* need[] = {col::x,  col::y,    col::z,   col::vx, col::vy,
                         col::vz, col::mass, col::rho, col::h};
@@ -218,13 +218,6 @@ void Solver::check_input() {
       throw InputError(std::string("particle file lacks the i32 column '") + c + "'");
   n_global_ = comm_.sum(std::uint64_t(ps_.size()));
   if (n_global_ == 0) throw InputError("particle file holds no particles");
-  if (comm_.distributed() &&
-      (scene_.run.periodic[0] || scene_.run.periodic[1] || scene_.run.periodic[2]))
-    throw InputError("run.periodic: periodic axes are not supported on several MPI ranks yet; "
-                     "run this scene on one rank");
-  if (comm_.distributed() && scene_.run.any_symmetry())
-    throw InputError("run.symmetry: symmetry planes are not supported on several MPI ranks yet; "
-                     "run this scene on one rank");
 }
 
 // Materials of the file, resolved through the scene (which may override values).

@@ -92,6 +92,9 @@ public:
   const Comm& comm() const { return comm_; }
   /// Particles this rank owns (all of them on one rank).
   std::uint64_t owned_count() const { return n_own_; }
+  /// Ghost copies of other ranks' particles this rank holds (0 on one process; mirror images of
+  /// symmetry planes not counted).
+  std::uint64_t ghost_count() const { return mirror_from_ > n_own_ ? mirror_from_ - n_own_ : 0; }
   /// Particles on all ranks (as of the last list rebuild or removal).
   std::uint64_t global_count() const { return n_global_; }
   /// Collective: the persisted columns (kWrite or kCheckpoint) of every rank's rows of `local`
@@ -230,11 +233,11 @@ private:
   void choose_cell_axes(double cutoff);
   bool axes_chosen_ = false; ///< the grid's axis order is fixed for the run
 
-  // Symmetry planes (symmetry.cpp): mirror images of the owned particles within the list
-  // cutoff of the planes (and of their intersections), appended after any MPI ghosts, their
-  // state the reflection of their source row's, refreshed with the ghosts.
+  // Symmetry planes (symmetry.cpp): mirror images of the owned particles and the MPI ghosts
+  // within the list cutoff of the planes (and of their intersections), appended after the
+  // ghosts, their state the reflection of their source row's, refreshed after the ghosts.
   std::uint64_t mirror_from_ = 0;         ///< first mirror row
-  std::vector<std::uint32_t> mirror_src_; ///< per mirror row: its source (owned) row
+  std::vector<std::uint32_t> mirror_src_; ///< per mirror row: its source (owned or ghost) row
   std::vector<std::uint8_t> mirror_mask_; ///< per mirror row: reflected axes (bit a = axis a)
   void check_symmetry_side() const;
   void reflect_crossed();

@@ -1,7 +1,11 @@
 // Symmetry planes (run.symmetry): the model is the part of a mirror-symmetric problem on the +
-// side of planes normal to x, y and/or z through run.symmetry_point. Each owned particle within
-// the list cutoff of a plane (or of two or three planes together) gets a mirror image per plane
-// combination, appended after the owned rows (and any MPI ghosts) at every list rebuild. An
+// side of planes normal to x, y and/or z through run.symmetry_point. Each owned particle and MPI
+// ghost within the list cutoff of a plane (or of two or three planes together) gets a mirror
+// image per plane combination, appended after the owned rows and the ghosts at every list
+// rebuild. On several ranks each rank mirrors its own rows and its ghosts, no image is sent: the
+// image of a particle on the model's side is never nearer to a particle on that side than the
+// particle itself, so the ghosts (every particle within the cutoff of the rank's region) are the
+// sources of every image an owned particle lists, and each rank lists what one process lists. An
 // image carries its source's state reflected: position mirrored, the velocity and acceleration
 // components along a reflected axis negated, the stress-like tensors' off-diagonal components
 // that mix a reflected and an unreflected axis negated; scalars copied. The pair loops then see
@@ -81,7 +85,8 @@ void Solver::make_mirrors(double cutoff) {
     const double* c[3] = {P.xr, P.yr, P.zr};
     const double c2 = cutoff * cutoff;
     const auto& p0 = scene_.run.symmetry_point;
-    for (std::uint64_t i = 0; i < P.n; ++i) {
+    // every row so far: the owned ones and the ghosts
+    for (std::uint64_t i = 0; i < P.nt; ++i) {
       if (!skip_.empty() && skip_[i]) continue; // dormant: in no list
       for (int m = 1; m < 8; ++m) {
         if (m & ~sm) continue;

@@ -491,7 +491,7 @@ RunSummary run_simulation(const Scene& scene, const RunOptions& opt) {
       throw;
     }
     psteps += double(solver.global_count());
-    ghost_steps += double(solver.particles().size() - solver.owned_count());
+    ghost_steps += double(solver.ghost_count());
     if ((solver.step_count() % diag_every) == 0 || solver.time() >= t_end)
       log_row(solver.diagnostics());
     // Stages: retire bodies whose time has come or whose metric has settled.
