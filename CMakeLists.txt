@@ -174,6 +174,10 @@ if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
                                   ${CMAKE_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
   # Run alone: ranks that wait poll the CPU, and oversubscribed ranks slow every other test.
   set_tests_properties(mpi.ranks PROPERTIES LABELS mpi TIMEOUT 900 RUN_SERIAL TRUE)
+  # The same with symmetry planes and periodic axes (tests/mpi/planes.sh).
+  add_test(NAME mpi.planes COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi/planes.sh
+                                   ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi.planes PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE)
   # Each rank's peak memory grows with its share, not the whole problem (tests/mpi/memory.sh).
   add_test(NAME mpi.memory COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi/memory.sh
                                    ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
