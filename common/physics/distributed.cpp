@@ -316,7 +316,9 @@ void Solver::make_ghosts(double cutoff) {
   const Ptrs& P = *p_;
   const int me = comm_.rank(), np = comm_.size();
   ghost_send_.assign(np, {});
-  const double c2 = cutoff * cutoff;
+  // A hair over the cutoff: the lists compare distances rounded otherwise (the minimum image
+  // across a periodic box, a mirror image's coordinates), and a ghost too many is harmless.
+  const double c2 = cutoff * cutoff * (1.0 + 1e-9);
   for (std::uint64_t i = 0; i < P.n; ++i) {
     if (!skip_.empty() && skip_[i]) continue; // dormant: in no list anywhere
     for (int r = 0; r < np; ++r)
