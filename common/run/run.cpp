@@ -637,7 +637,7 @@ RunSummary RunDriver::run() {
   while (solver.time() < t_end_ && solver.step_count() < scene_.run.max_steps) {
     step_or_save_failed();
     psteps_ += double(solver.global_count());
-    ghost_steps_ += double(solver.particles().size() - solver.owned_count());
+    ghost_steps_ += double(solver.ghost_count());
     if ((solver.step_count() % diag_every) == 0 || solver.time() >= t_end_)
       log_row(solver.diagnostics());
     retire_due_bodies();
