@@ -10,7 +10,7 @@ if installed python3-paraview; then
   VTK_PKG=paraview-dev
 fi
 PKGS=(cmake g++ make pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-      libhdf5-dev hdf5-tools "$VTK_PKG" libeigen3-dev libcli11-dev libtomlplusplus-dev
+      libhdf5-dev libhdf5-openmpi-dev hdf5-tools "$VTK_PKG" libeigen3-dev libcli11-dev libtomlplusplus-dev
       libgtest-dev libbenchmark-dev time libopenmpi-dev openmpi-bin)
 # `setup.sh fuzz` adds what `make fuzz` needs: clang with libFuzzer and its OpenMP runtime.
 if [[ ${1:-} == fuzz ]]; then PKGS+=(clang libclang-rt-dev libomp-dev); fi

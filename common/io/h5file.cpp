@@ -6,11 +6,15 @@
 #include "common/parallel/comm.hpp"
 
 #include <hdf5.h>
+#if defined(SPH_PARALLEL_HDF5)
+#include <mpi.h>
+#endif
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <new>
 #include <stdexcept>
@@ -325,9 +329,16 @@ void create_parts_file(const std::string& file, const ParticleStore& ps, unsigne
       if (!written(c, mask)) continue;
       hsize_t dims = total;
       Hid sp = checked(H5Screate_simple(1, &dims, nullptr), H5Sclose, "create dataspace");
-      Hid ds = checked(H5Dcreate2(g, c.name.c_str(), file_type(c.type), sp, H5P_DEFAULT,
-                                  untimed_dcpl(), H5P_DEFAULT),
-                       H5Dclose, "create dataset /particles/" + c.name);
+      Hid dcpl = untimed_dcpl();
+#if defined(SPH_PARALLEL_HDF5)
+      // The ranks write the rows collectively (write_rows_mpio): the storage is
+      // allocated here, once, without fill values (every row is written).
+      checked(H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY), "set allocation time");
+      checked(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "set fill time");
+#endif
+      Hid ds = checked(
+          H5Dcreate2(g, c.name.c_str(), file_type(c.type), sp, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+          H5Dclose, "create dataset /particles/" + c.name);
       write_attr(ds, "unit", c.unit);
       unsigned flags = c.flags;
       write_attr(ds, "flags", H5T_STD_U32LE, H5T_NATIVE_UINT, &flags);
@@ -370,6 +381,55 @@ void write_part_rows(const std::string& file, const ParticleStore& ps, unsigned 
   }
   if (!f.close()) fail("cannot close (flush) file");
 }
+#if defined(SPH_PARALLEL_HDF5)
+/// Collective over `comm`: every rank writes `ps`'s rows at rows [first, ...) of a file of
+/// create_parts_file at the same time, through MPI-IO (the file opened and closed by all ranks
+/// together). A rank's rows are one contiguous block of each dataset, so the transfers are
+/// independent: collective buffering (two-phase I/O) only shuffles such blocks between ranks
+/// (0.40-0.44 s against 0.34 s a state on 2 ranks here; docs/mpi.md). A rank without rows
+/// selects none. Every rank's store has the same written columns, in order.
+void write_rows_mpio(const std::string& file, const ParticleStore& ps, unsigned mask,
+                     std::uint64_t first, std::uint64_t total, const Comm& comm) {
+  const std::uint64_t n = ps.size();
+  MPI_Comm mc;
+  const std::intptr_t h = comm.native_handle();
+  static_assert(sizeof mc <= sizeof h);
+  std::memcpy(&mc, &h, sizeof mc);
+  Hid fapl = file_access();
+  checked(H5Pset_fapl_mpio(fapl, mc, MPI_INFO_NULL), "set the MPI-IO file driver");
+  Hid f = checked(H5Fopen(file.c_str(), H5F_ACC_RDWR, fapl), H5Fclose, "cannot reopen file");
+  {
+    Hid xfer = checked(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "create transfer property list");
+    checked(H5Pset_dxpl_mpio(xfer, H5FD_MPIO_INDEPENDENT), "set independent transfers");
+    Hid g = checked(H5Gopen2(f, "particles", H5P_DEFAULT), H5Gclose, "open group /particles");
+    for (const auto& c : ps.columns()) {
+      if (!written(c, mask)) continue;
+      Hid ds = checked(H5Dopen2(g, c.name.c_str(), H5P_DEFAULT), H5Dclose,
+                       "open dataset /particles/" + c.name);
+      Hid fs = checked(H5Dget_space(ds), H5Sclose, "dataspace of /particles/" + c.name);
+      hsize_t dims = 0;
+      checked(H5Sget_simple_extent_dims(fs, &dims, nullptr), "dimensions of /particles/" + c.name);
+      if (dims != total || first + n > total)
+        throw H5Failure("internal: rows " + std::to_string(first) + "+" + std::to_string(n) +
+                        " do not fit dataset /particles/" + c.name);
+      hsize_t start = first, cnt = std::max<hsize_t>(n, 1);
+      Hid ms = checked(H5Screate_simple(1, &cnt, nullptr), H5Sclose, "create dataspace");
+      if (n > 0) {
+        cnt = n;
+        checked(H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, nullptr, &cnt, nullptr),
+                "select rows of /particles/" + c.name);
+      } else {
+        checked(H5Sselect_none(fs), "select no rows of /particles/" + c.name);
+        checked(H5Sselect_none(ms), "select no rows");
+      }
+      static const std::uint64_t none = 0;
+      checked(H5Dwrite(ds, mem_type(c.type), ms, fs, xfer, n > 0 ? raw(c.data) : &none),
+              "write dataset /particles/" + c.name);
+    }
+  }
+  if (!f.close()) fail("cannot close (flush) file");
+}
+#endif
 
 /// Stores the finished checksums (one per written column, in order).
 void finish_parts(const std::string& file, const ParticleStore& ps, unsigned mask,
@@ -845,6 +905,14 @@ ParticleStore read_particles_share(const std::string& path, const Comm& comm,
   return ps;
 }
 
+bool writes_through_mpiio() {
+#if defined(SPH_PARALLEL_HDF5)
+  return true;
+#else
+  return false;
+#endif
+}
+
 void write_particles_parts(const std::string& path, const ParticleStore& part, std::uint64_t first,
                            std::uint64_t total, const Comm& comm, unsigned flag_mask) {
   check_writable(path, part, flag_mask);
@@ -858,9 +926,9 @@ void write_particles_parts(const std::string& path, const ParticleStore& part, s
   std::size_t ncols = 0;
   for (const auto& c : part.columns())
     ncols += written(c, flag_mask) ? 1 : 0;
-  // Rank 0 creates the file; then each rank in turn writes its rows and hands the checksums on;
-  // rank 0 stores them and renames. A rank that fails removes the temporary and throws (sphsolve
-  // then ends every rank).
+  // Rank 0 creates the file; then the ranks write their rows (all at once through MPI-IO with
+  // HDF5's MPI build, else each in turn) and hand the checksums on; rank 0 stores them and
+  // renames. A rank that fails removes the temporary and throws (sphsolve then ends every rank).
   auto attempt = [&](auto&& step) {
     try {
       step();
@@ -871,11 +939,34 @@ void write_particles_parts(const std::string& path, const ParticleStore& part, s
   };
   if (comm.rank() == 0) attempt([&] { create_parts_file(tmp, part, flag_mask, total); });
   std::vector<std::uint64_t> hash(ncols, kFnvOffset);
+#if defined(SPH_PARALLEL_HDF5)
+  // HDF5's MPI build: every rank writes its rows at the same time (MPI-IO); the checksums,
+  // which run over the rows in order, are then chained from rank to rank without I/O. (One
+  // rank, MPI perhaps not even started, writes as below.)
+  if (comm.distributed()) {
+    comm.barrier(); // the file exists
+    attempt([&] { write_rows_mpio(tmp, part, flag_mask, first, total, comm); });
+  }
+  for (int q = 0; comm.distributed() && q < comm.size(); ++q) {
+    if (q == comm.rank()) {
+      std::size_t k = 0;
+      for (const auto& c : part.columns())
+        if (written(c, flag_mask)) {
+          hash[k] = fnv1a64(raw(c.data), part.size() * type_size(c.type), hash[k]);
+          ++k;
+        }
+    }
+    comm.broadcast(hash.data(), hash.size() * sizeof(std::uint64_t), q);
+  }
+  if (!comm.distributed())
+    attempt([&] { write_part_rows(tmp, part, flag_mask, first, total, hash); });
+#else
   for (int q = 0; q < comm.size(); ++q) {
     if (q == comm.rank())
       attempt([&] { write_part_rows(tmp, part, flag_mask, first, total, hash); });
     comm.broadcast(hash.data(), hash.size() * sizeof(std::uint64_t), q);
   }
+#endif
   if (comm.rank() == 0) {
     attempt([&] { finish_parts(tmp, part, flag_mask, hash); });
     commit_temp(tmp, path);

@@ -40,11 +40,17 @@ ParticleStore read_particles_share(const std::string& path, const Comm& comm,
 /// rows. Every rank's part has the same columns (names, types, flags, units, order); rank 0's
 /// metadata and next_id are written. The file is dataset-identical to write_particles of the
 /// parts put together (h5diff finds no difference), and atomic: rank 0 creates it under a
-/// temporary name with every dataset at its final size, then each rank in turn opens it, writes
-/// its rows (an HDF5 hyperslab) and closes it, handing the checksums on to the next; rank 0 stores
-/// them and renames. No rank holds more than its part. Throws RuntimeFailure as write_particles.
+/// temporary name with every dataset at its final size; then, built with HDF5's MPI build
+/// (writes_through_mpiio()), all ranks open it together and write their rows (HDF5 hyperslabs)
+/// at the same time through MPI-IO, else each rank in turn opens it and writes its rows; the
+/// checksums are chained from rank to rank; rank 0 stores them and renames. No rank holds more
+/// than its part. Throws RuntimeFailure as write_particles.
 void write_particles_parts(const std::string& path, const ParticleStore& part, std::uint64_t first,
                            std::uint64_t total, const Comm& comm, unsigned flag_mask = kWrite);
+
+/// Whether write_particles_parts writes the ranks' rows at the same time through MPI-IO (HDF5's
+/// MPI build, CMake's SPH_PARALLEL_HDF5) rather than one rank after the other.
+bool writes_through_mpiio();
 
 /// 64-bit FNV-1a over `n` bytes, continuing from `h` (start with kFnvOffset).
 inline constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;

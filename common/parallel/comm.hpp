@@ -53,6 +53,10 @@ public:
   void barrier() const;
   [[noreturn]] void abort(int code) const;
 
+  /// The MPI communicator's bits (an MPI_Comm), for a library that takes one (HDF5's MPI-IO
+  /// driver); 0 on one rank without MPI.
+  std::intptr_t native_handle() const { return handle_; }
+
   const CommStats& stats() const { return *stats_; }
   void reset_stats() const { *stats_ = CommStats{}; }
 

@@ -700,8 +700,11 @@ void RunDriver::report() const {
                 d.mass, d.px, d.py, d.pz, d.e_kin, d.e_int, d.e_total(),
                 (unsigned long long)d.removed_count);
     std::printf("sphsolve: files: input read in %.3g s; %ld states written in %.3g s (%.3g s "
-                "each)\n",
-                io_.read, io_.files, io_.write, io_.files ? io_.write / io_.files : 0.0);
+                "each%s)\n",
+                io_.read, io_.files, io_.write, io_.files ? io_.write / io_.files : 0.0,
+                !comm_.distributed()     ? ""
+                : writes_through_mpiio() ? "; the ranks at once, MPI-IO"
+                                         : "; the ranks in turn");
   }
   if (!comm_.distributed()) return;
   double c[6] = {comm_.stats().seconds,

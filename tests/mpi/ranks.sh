@@ -45,6 +45,11 @@ for n in 2 3; do
   [[ $(cd "$T/m$n" && ls snap_*.h5) == "$snaps" ]] || fail "$n ranks wrote other snapshots"
   ! ls "$T/m$n" | grep -q '\.tmp\.' || fail "$n ranks left a temporary file behind"
   grep -q "$n ranks: communication" "$T/m$n.out" || fail "no communication summary on $n ranks"
+  # How the ranks wrote (CMake sets SPH_EXPECT_WRITES: "MPI-IO" with HDF5's MPI build).
+  if [[ -n ${SPH_EXPECT_WRITES:-} ]]; then
+    grep -q "states written.*$SPH_EXPECT_WRITES" "$T/m$n.out" ||
+      fail "$n ranks did not write their rows as expected ($SPH_EXPECT_WRITES): $(grep 'states written' "$T/m$n.out")"
+  fi
 done
 mpi 2 "$T/s.toml" "$T/ps.h5" -o "$T/s2" >/dev/null
 same_h5 "$T/s1/final.h5" "$T/s2/final.h5"
