@@ -7,6 +7,7 @@
 #include "common/scene/scene.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <cstdio>
 #include <omp.h>
 #include <sph/version.hpp>
@@ -19,11 +20,20 @@ int main(int argc, char** argv) {
                "foamgen"};
   std::string scene_path, output = "particles.h5";
   std::vector<std::string> sets;
-  bool quiet = false;
+  bool quiet = false, stream = false;
   int threads = 0;
+  std::uint64_t slab_sites = sph::geom::StreamOptions{}.slab_sites;
   app.add_option("SCENE", scene_path, "scene file (TOML)")->required();
   app.add_option("-o,--output", output, "particle file to write (default particles.h5)");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors and warnings");
+  app.add_flag("--stream", stream,
+               "make the particles in slabs and write them to OUTPUT as they come: memory stays "
+               "at one slab plus the pores, whatever the particle count (same file; no .vtu, no "
+               "section picture, no lattice statistics in the report; docs/foam-model.md)");
+  app.add_option("--slab-sites", slab_sites,
+                 "with --stream: lattice positions per slab (default 1000000; at least one "
+                 "layer of the body's lattice)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "OpenMP threads; 0 = all cores (default)")
       ->check(CLI::NonNegativeNumber);
   sph::add_common_options(app, "foamgen", sets);
@@ -32,14 +42,24 @@ int main(int argc, char** argv) {
   if (threads > 0) omp_set_num_threads(threads);
   return sph::run_tool("foamgen", [&]() {
     sph::Scene scene = sph::load_scene(scene_path, sets);
-    sph::geom::Generation g = sph::geom::generate(scene);
-    auto paths = sph::geom::write_outputs(scene, g, output, std::string("foamgen ") + SPH_VERSION);
+    const std::string producer = std::string("foamgen ") + SPH_VERSION;
+    sph::geom::Generation g;
+    sph::geom::OutputPaths paths;
+    if (stream) {
+      sph::geom::StreamOptions so;
+      so.slab_sites = slab_sites;
+      paths = sph::geom::write_outputs_streamed(scene, g, output, producer, so);
+    } else {
+      g = sph::geom::generate(scene);
+      paths = sph::geom::write_outputs(scene, g, output, producer);
+    }
     if (!quiet) {
       std::printf("foamgen: scene '%s'\n%s", scene.name.c_str(),
                   sph::geom::foam_summary(g).c_str());
-      std::printf("  wrote %s, %s, %s, %s%s%s\n", paths.particles.c_str(), paths.scene.c_str(),
-                  paths.report.c_str(), paths.vtu.c_str(), paths.png.empty() ? "" : ", ",
-                  paths.png.c_str());
+      std::string files = paths.particles + ", " + paths.scene + ", " + paths.report;
+      for (const std::string* f : {&paths.vtu, &paths.png})
+        if (!f->empty()) files += ", " + *f;
+      std::printf("  wrote %s\n", files.c_str());
     }
     for (const auto& w : g.warnings)
       std::fprintf(stderr, "foamgen: warning: %s\n", w.c_str());

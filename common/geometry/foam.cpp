@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <functional>
 #include <limits>
 #include <numeric>
 
@@ -69,12 +71,21 @@ struct Lines {
 
 PointBlocks lattice_blocks(const BodyLattice& L, int edge) {
   edge = std::max(1, edge);
+  // Only the block layers that hold sites (a slab of a streamed generation holds a few): the
+  // blocks are the same cubes of the index box whatever part of the lattice L holds.
+  std::int32_t kmin = 0, kmax = -1;
+  for (const auto& q : L.ijk) {
+    if (kmax < kmin) kmin = kmax = q[2];
+    kmin = std::min(kmin, q[2]);
+    kmax = std::max(kmax, q[2]);
+  }
+  const std::int64_t kb0 = kmax < kmin ? 0 : kmin / edge;
   const std::int64_t bi = (L.n[0] + edge - 1) / edge, bj = (L.n[1] + edge - 1) / edge,
-                     bk = (L.n[2] + edge - 1) / edge;
+                     bk = kmax < kmin ? 0 : kmax / edge - kb0 + 1;
   PointBlocks B;
   B.start.assign(std::size_t(bi * bj * bk) + 1, 0);
   auto key = [&](const std::array<std::int32_t, 3>& q) {
-    return std::size_t((std::int64_t(q[2] / edge) * bj + q[1] / edge) * bi + q[0] / edge);
+    return std::size_t(((q[2] / edge - kb0) * bj + q[1] / edge) * bi + q[0] / edge);
   };
   for (const auto& q : L.ijk)
     ++B.start[key(q) + 1];
@@ -206,6 +217,292 @@ FoamCut cut_foam(const BodyLattice& L, const PoreSet& P, const FoamParams& fp,
   return c;
 }
 
+int pore_block_edge(const PoreSet& P, const BodyLattice& L) {
+  return std::clamp(int(0.5 * P.d / L.dx), 2, 8);
+}
+
+void cut_slab(const BodyLattice& slab, const PoreIndex& idx, int edge,
+              std::vector<std::uint8_t>& removed) {
+  removed.assign(slab.size(), 0);
+  if (idx.size() && slab.size())
+    idx.inside_blocks(slab.pos.data(), lattice_blocks(slab, edge), removed.data());
+}
+
+namespace {
+
+// Order statistics of the critical alphas of a lattice too large to hold them (cut_foam_slabs):
+// the values (>= 0, so their bit patterns sort like them) are recomputed by passes over the
+// slabs. A pass histograms the bit patterns in 2^20 bins; the bins holding the two ends of the
+// wanted rank range are narrowed pass by pass (20 bits each) until each holds at most kCap
+// values or one value only; one last pass collects the values between them.
+class RankSelect {
+public:
+  using Pass = std::function<void(const std::function<void(const double*, std::size_t)>&)>;
+  static constexpr std::uint64_t kCap = std::uint64_t(1) << 22;
+  static constexpr int kBits = 20;
+
+  static std::uint64_t key(double v) {
+    std::uint64_t k;
+    std::memcpy(&k, &v, sizeof k);
+    return k;
+  }
+  static double value(std::uint64_t k) {
+    double v;
+    std::memcpy(&v, &k, sizeof v);
+    return v;
+  }
+  /// Histogram of all values at the first level (bits 62..43), from a pass the caller makes.
+  static std::size_t top_bin(double v) { return std::size_t(key(v) >> 43); }
+
+  /// Ranks [r0, r1] of the values, given the first-level histogram `top` of them all.
+  RankSelect(const Pass& pass, const std::vector<std::uint64_t>& top, std::uint64_t r0,
+             std::uint64_t r1)
+      : r0_(r0) {
+    End e[2];
+    const std::uint64_t rank[2] = {r0, r1};
+    for (int q = 0; q < 2; ++q)
+      narrow(e[q], top, 0, 43 + kBits, rank[q]);
+    while (!e[0].done || !e[1].done) {
+      std::vector<std::uint64_t> h[2];
+      int child[2] = {0, 0};
+      for (int q = 0; q < 2; ++q)
+        if (!e[q].done) {
+          child[q] = std::max(0, e[q].shift - kBits);
+          h[q].assign(std::size_t(1) << (e[q].shift - child[q]), 0);
+        }
+      pass([&](const double* a, std::size_t n) {
+        for (int q = 0; q < 2; ++q) {
+          if (e[q].done) continue;
+          const std::uint64_t lo = e[q].klo, w = std::uint64_t(1) << e[q].shift;
+          for (std::size_t i = 0; i < n; ++i) {
+            const std::uint64_t k = key(a[i]);
+            if (k >= lo && k - lo < w) ++h[q][(k - lo) >> child[q]];
+          }
+        }
+      });
+      for (int q = 0; q < 2; ++q)
+        if (!e[q].done) narrow(e[q], h[q], e[q].klo, e[q].shift, rank[q]);
+    }
+    // A one-value end bin over the cap stays a run; the rest is collected.
+    const bool run0 = e[0].count > kCap, run1 = e[1].count > kCap;
+    const std::uint64_t lo = e[0].klo, hi = e[1].klo + ((std::uint64_t(1) << e[1].shift) - 1);
+    std::vector<double> v;
+    pass([&](const double* a, std::size_t n) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint64_t k = key(a[i]);
+        if (k < lo || k > hi || (run0 && k == e[0].klo) || (run1 && k == e[1].klo)) continue;
+        v.push_back(a[i]);
+      }
+    });
+    std::sort(v.begin(), v.end());
+    base_ = e[0].base;
+    if (run0) runs_.push_back({value(e[0].klo), e[0].count});
+    for (double x : v)
+      if (!runs_.empty() && runs_.back().first == x && !(run1 && key(x) == e[1].klo))
+        ++runs_.back().second;
+      else
+        runs_.push_back({x, 1});
+    if (run1 && !(run0 && e[1].klo == e[0].klo)) runs_.push_back({value(e[1].klo), e[1].count});
+    std::uint64_t c = base_;
+    for (auto& r : runs_) {
+      c += r.second;
+      ends_.push_back(c);
+    }
+    if (ends_.empty() || ends_.back() <= r1 || base_ > r0)
+      throw RuntimeFailure("internal: streamed alpha solve lost ranks " + std::to_string(r0) +
+                           ".." + std::to_string(r1));
+  }
+  /// The value of rank r (r0 <= r <= r1).
+  double at(std::uint64_t r) const {
+    auto it = std::upper_bound(ends_.begin(), ends_.end(), r);
+    return runs_[std::size_t(it - ends_.begin())].first;
+  }
+
+private:
+  struct End {
+    std::uint64_t klo = 0, base = 0, count = 0;
+    int shift = 0;
+    bool done = false;
+  };
+  // From the histogram h of the keys in [klo, klo + 2^width) (bins of 2^(width - log2 |h|)),
+  // the bin holding rank r.
+  static void narrow(End& e, const std::vector<std::uint64_t>& h, std::uint64_t klo, int width,
+                     std::uint64_t r) {
+    int bw = width;
+    for (std::size_t n = h.size(); n > 1; n >>= 1)
+      --bw;
+    std::uint64_t c = e.base;
+    for (std::size_t b = 0; b < h.size(); ++b) {
+      if (r < c + h[b]) {
+        e.klo = klo + (std::uint64_t(b) << bw);
+        e.base = c;
+        e.count = h[b];
+        e.shift = bw;
+        e.done = e.count <= kCap || bw == 0;
+        return;
+      }
+      c += h[b];
+    }
+    throw RuntimeFailure("internal: streamed alpha solve: rank " + std::to_string(r) +
+                         " beyond the values");
+  }
+  std::uint64_t r0_, base_ = 0;
+  std::vector<std::pair<double, std::uint64_t>> runs_;
+  std::vector<std::uint64_t> ends_;
+};
+
+} // namespace
+
+FoamCut cut_foam_slabs(const SlabWalk& W, const PoreSet& P, const FoamParams& fp,
+                       const std::string& key, double tolerance) {
+  FoamCut c;
+  c.total = W.sites();
+  c.target = fp.target;
+  if (c.total == 0) throw InputError(key + ": the body holds no particle at this spacing");
+  std::vector<double> r1(P.u.size());
+  for (std::size_t i = 0; i < r1.size(); ++i)
+    r1[i] = P.u[i] * P.d / 2.0;
+  PoreIndex idx(P.center, r1);
+  const std::size_t N = c.total;
+  if (N >= std::numeric_limits<std::uint32_t>::max())
+    throw InputError(key + ": too many particles in one foam body");
+  const int edge = pore_block_edge(P, W.layout());
+  // One pass of every site through the kd-tree: f(critical alphas of a slab) slab by slab.
+  auto ratio_pass = [&](double reach) {
+    return [&, reach](const std::function<void(const double*, std::size_t)>& f) {
+      std::vector<double> A;
+      W.each([&](const BodyLattice& s, std::size_t) {
+        A.assign(s.size(), 0.0);
+        if (idx.size())
+          idx.max_ratio_blocks(s.pos.data(), lattice_blocks(s, edge), reach, A.data());
+        f(A.data(), A.size());
+      });
+      ++c.tree_passes;
+    };
+  };
+
+  if (fp.alpha) {
+    c.alpha = *fp.alpha;
+  } else {
+    // The steps of cut_foam, with its sorted critical alphas A replaced by RankSelect.
+    const double target = *fp.target;
+    c.solved = true;
+    std::size_t stride = std::max<std::size_t>(1, N / 20000);
+    std::vector<Vec3> sub;
+    W.each([&](const BodyLattice& s, std::size_t first) {
+      for (std::size_t i = (stride - first % stride) % stride; i < s.size(); i += stride)
+        sub.push_back(s.pos[i]);
+    });
+    std::vector<double> a(sub.size());
+    if (idx.size())
+      idx.max_ratio_many(sub.data(), sub.size(), idx.max_radius() / P.alpha_floor, a.data());
+    std::sort(a.begin(), a.end());
+    std::size_t q =
+        std::min(a.size() - 1, std::size_t(std::max(0.0, std::ceil(target * a.size()) - 1)));
+    double est = a[q];
+    double lo = P.alpha_floor;
+    if (std::isfinite(est) && est > 0) lo = std::max(P.alpha_floor, 0.85 * est);
+    for (;;) {
+      const auto pass = ratio_pass(idx.max_radius() / lo);
+      std::size_t kept_lo = 0;
+      std::vector<std::uint64_t> top(std::size_t(1) << RankSelect::kBits, 0);
+      pass([&](const double* A, std::size_t n) {
+        for (std::size_t i = 0; i < n; ++i) {
+          kept_lo += A[i] <= lo;
+          ++top[RankSelect::top_bin(A[i])];
+        }
+      });
+      if (double(kept_lo) / N > target + 0.5 * tolerance && lo > P.alpha_floor) {
+        lo = std::max(P.alpha_floor, lo * 0.8);
+        continue;
+      }
+      std::size_t want = std::size_t(std::llround(target * double(N)));
+      want = std::clamp(want, std::max<std::size_t>(kept_lo, 1), N);
+      // cut_foam's search for the kept count nearest `want` that a gap between two distinct
+      // critical values allows, over the ranks of a window [w0, w1]: first its window, then
+      // (where cut_foam sorts everything) windows 8 times wider until the nearest count found
+      // is nearer than either edge of the window (or the window is everything).
+      const std::size_t Wn = 1u << 16;
+      std::size_t w0 = want > Wn + 1 ? want - Wn - 1 : 0, w1 = std::min(N, want + Wn + 1);
+      bool found = false;
+      for (int attempt = 0; !found; ++attempt) {
+        if (attempt > 0) {
+          if (w0 == 0 && w1 == N) break;
+          const std::size_t D = 8 * (w1 - w0);
+          w0 = want > D ? want - D : 0;
+          w1 = std::min(N, want + D);
+          if (w1 - w0 > (std::size_t(1) << 24))
+            throw InputError(key + ".relative_density = " + num(target) +
+                             ": no step of the particle count near the target within " +
+                             std::to_string(w1 - w0) +
+                             " sites, too many to solve in slabs (foamgen --stream); give "
+                             "alpha instead, or run foamgen without --stream");
+        }
+        const RankSelect S(pass, top, w0, std::min(w1, N - 1));
+        auto feasible = [&](std::size_t k, double& alpha) {
+          if (k < std::max<std::size_t>(kept_lo, 1) || k > N || k < w0 + 1 || k > w1) return false;
+          double a0 = std::max(lo, S.at(k - 1));
+          if (k == N) {
+            alpha = std::isfinite(a0) ? a0 * 1.25 : a0;
+            return std::isfinite(alpha);
+          }
+          double a1 = S.at(k);
+          if (!(a0 * (1 + 1e-9) < a1)) return false;
+          alpha = std::isfinite(a1) ? 0.5 * (a0 + a1) : a0 * 1.25;
+          return std::isfinite(alpha);
+        };
+        for (std::size_t delta = 0; delta <= N; ++delta) {
+          // In a widened window a count at this distance is the nearest of all only if the
+          // window holds every count this near (counts below max(kept_lo, 1) never qualify).
+          if (attempt > 0) {
+            const bool low_ok = w0 == 0 || delta > want ||
+                                want - delta < std::max<std::size_t>(kept_lo, 1) ||
+                                want - delta >= w0 + 1;
+            const bool high_ok = want + delta <= w1 || w1 == N;
+            if (!low_ok || !high_ok) break;
+          }
+          double al;
+          if (feasible(want + delta, al)) {
+            c.alpha = al;
+            found = true;
+          } else if (delta <= want && feasible(want - delta, al)) {
+            c.alpha = al;
+            found = true;
+          }
+          if (found) break;
+          if (want + delta > w1 && (delta > want || want - delta < w0 + 1)) break;
+        }
+      }
+      if (!found) c.alpha = lo;
+      break;
+    }
+  }
+
+  c.radii = P.radii(c.alpha);
+  if (idx.size()) idx.set_radii(c.radii);
+  std::size_t removed = 0;
+  std::vector<std::uint8_t> rm;
+  W.each([&](const BodyLattice& s, std::size_t) {
+    cut_slab(s, idx, edge, rm);
+    for (auto r : rm)
+      removed += r;
+  });
+  ++c.tree_passes;
+  c.kept = N - removed;
+  c.density_count = double(c.kept) / double(N);
+  if (c.target && std::abs(c.density_count - *c.target) > tolerance) {
+    std::string why =
+        c.density_count > *c.target
+            ? "the pores cannot remove enough: at alpha = " + num(c.alpha) +
+                  " the density is still " + num(c.density_count, 4)
+            : "the particle count cannot resolve it: the nearest reachable density is " +
+                  num(c.density_count, 4) + " (use a finer spacing)";
+    throw InputError(key + ".relative_density = " + num(*c.target) + ": not reached within " +
+                     num(tolerance) + ": " + why);
+  }
+  return c;
+}
+
 Pieces connected_pieces(const BodyLattice& L, const std::vector<std::uint8_t>& in_set) {
   auto g = site_grid(L);
   auto offs = neighbour_offsets(L);
@@ -235,10 +532,11 @@ Pieces connected_pieces(const BodyLattice& L, const std::vector<std::uint8_t>& i
   return p;
 }
 
-FoamStats foam_stats(const BodyLattice& L, const ShapeSpec& shape, const PoreSet& P,
-                     const FoamCut& cut, const FoamParams& fp, const FoamStatsOptions& opt) {
+namespace {
+// The statistics of foam_pore_stats (no warnings yet).
+FoamStats pore_part(const ShapeSpec& shape, const PoreSet& P, const FoamCut& cut,
+                    const FoamParams& fp, const FoamStatsOptions& opt) {
   FoamStats st;
-  const std::size_t N = L.size();
   st.density_count = cut.density_count;
   PoreIndex idx(P.center, cut.radii);
 
@@ -374,8 +672,8 @@ FoamStats foam_stats(const BodyLattice& L, const ShapeSpec& shape, const PoreSet
         }
         nn[q] = best / d;
       }
-      auto moments = [](std::vector<double>& v, double& mean, double& cv, double& p05,
-                        double* p50, double& p95) {
+      auto moments = [](std::vector<double>& v, double& mean, double& cv, double& p05, double* p50,
+                        double& p95) {
         double s1 = 0, s2 = 0;
         for (double x : v) {
           s1 += x;
@@ -468,6 +766,40 @@ FoamStats foam_stats(const BodyLattice& L, const ShapeSpec& shape, const PoreSet
     st.open_share_pores = vall > 0 ? vopen / vall : 0.0;
   }
 
+  return st;
+}
+
+// The warnings of the statistics (the lattice ones only where they were computed).
+void finish_warnings(FoamStats& st, double dx) {
+  if (st.lattice_stats && st.wall_particles_median < 2)
+    st.warnings.push_back("fewer than two particles across the walls (median " +
+                          num(st.wall_particles_median) + "; " + num(100 * st.thin_wall_share, 3) +
+                          " % of the solid is one particle thick): reduce the spacing (now " +
+                          num(dx * 1e3) + " mm)");
+  if (st.lattice_stats && !st.holds_together)
+    st.warnings.push_back("the solid does not hold together: the largest connected piece has " +
+                          num(100 * st.largest_piece_share, 4) + " % of the solid particles (" +
+                          std::to_string(st.solid_pieces) + " pieces)");
+  if (st.mc_samples &&
+      std::abs(st.density_mc - st.density_count) > std::max(0.01, 4 * st.density_mc_stderr))
+    st.warnings.push_back("the particle-count density " + num(st.density_count, 4) +
+                          " differs from the geometric (Monte Carlo) density " +
+                          num(st.density_mc, 4) + ": the lattice resolves the pores coarsely");
+}
+} // namespace
+
+FoamStats foam_pore_stats(const ShapeSpec& shape, const PoreSet& P, const FoamCut& cut,
+                          const FoamParams& fp, const FoamStatsOptions& opt) {
+  FoamStats st = pore_part(shape, P, cut, fp, opt);
+  st.lattice_stats = false;
+  finish_warnings(st, 0);
+  return st;
+}
+
+FoamStats foam_stats(const BodyLattice& L, const ShapeSpec& shape, const PoreSet& P,
+                     const FoamCut& cut, const FoamParams& fp, const FoamStatsOptions& opt) {
+  FoamStats st = pore_part(shape, P, cut, fp, opt);
+  const std::size_t N = L.size();
   // --- Lattice connectivity: solid pieces; void sites connected to the outside.
   auto g = site_grid(L);
   auto offs = neighbour_offsets(L);
@@ -573,21 +905,7 @@ FoamStats foam_stats(const BodyLattice& L, const ShapeSpec& shape, const PoreSet
     }
   }
 
-  // --- Warnings.
-  if (st.wall_particles_median < 2)
-    st.warnings.push_back("fewer than two particles across the walls (median " +
-                          num(st.wall_particles_median) + "; " + num(100 * st.thin_wall_share, 3) +
-                          " % of the solid is one particle thick): reduce the spacing (now " +
-                          num(L.dx * 1e3) + " mm)");
-  if (!st.holds_together)
-    st.warnings.push_back("the solid does not hold together: the largest connected piece has " +
-                          num(100 * st.largest_piece_share, 4) + " % of the solid particles (" +
-                          std::to_string(st.solid_pieces) + " pieces)");
-  if (st.mc_samples &&
-      std::abs(st.density_mc - st.density_count) > std::max(0.01, 4 * st.density_mc_stderr))
-    st.warnings.push_back("the particle-count density " + num(st.density_count, 4) +
-                          " differs from the geometric (Monte Carlo) density " +
-                          num(st.density_mc, 4) + ": the lattice resolves the pores coarsely");
+  finish_warnings(st, L.dx);
   return st;
 }
 

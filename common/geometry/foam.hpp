@@ -35,6 +35,21 @@ struct FoamCut {
 FoamCut cut_foam(const BodyLattice& L, const PoreSet& P, const FoamParams& fp,
                  const std::string& key, double tolerance = 0.005);
 
+/// cut_foam over a lattice walked in slabs (foamgen --stream): the same alpha, radii, counts and
+/// errors as cut_foam of the whole lattice, `removed` left empty; holds one slab (and, for the
+/// alpha solve, the order statistics near the target: a few 1e5 values) at a time. Each pass of
+/// the lattice through the kd-tree refills the slabs: a solve takes two to five such passes
+/// where cut_foam takes one, plus the exact cut (tree_passes counts them all).
+FoamCut cut_foam_slabs(const SlabWalk& W, const PoreSet& P, const FoamParams& fp,
+                       const std::string& key, double tolerance = 0.005);
+
+/// The edge (in lattice steps) of the site cubes cut_foam queries the kd-tree with.
+int pore_block_edge(const PoreSet& P, const BodyLattice& L);
+/// removed[s] = 1 where site s of `slab` lies strictly inside a sphere of `idx` (the exact test
+/// of cut_foam, with idx at the cut's radii).
+void cut_slab(const BodyLattice& slab, const PoreIndex& idx, int edge,
+              std::vector<std::uint8_t>& removed);
+
 /// The lattice's sites grouped in cubes of `edge` x `edge` x `edge` index steps, for the
 /// block queries of PoreIndex.
 PointBlocks lattice_blocks(const BodyLattice& L, int edge);
@@ -77,12 +92,21 @@ struct FoamStats {
   /// (straight pore columns; a staggered pattern repeats at two pitches); 0: no memory of it.
   std::array<double, 3> void_corr_pitch{}, void_corr_two_pitches{};
   std::vector<std::string> warnings;
+  /// false for foam_pore_stats: the lattice fields (void and solid sites, open share, closed
+  /// voids, solid pieces, walls, site_class) were not computed.
+  bool lattice_stats = true;
   /// Per lattice site: 0 solid, 1 void connected to the outside, 2 closed void.
   std::vector<std::uint8_t> site_class;
 };
 
 FoamStats foam_stats(const BodyLattice& L, const ShapeSpec& s, const PoreSet& P, const FoamCut& cut,
                      const FoamParams& fp, const FoamStatsOptions& opt = {});
+
+/// The statistics that need only the pores (densities by count and Monte Carlo, pores in the
+/// body, sizes, irregularity, the pore-graph open share) without the lattice: a streamed
+/// generation's report (lattice_stats = false).
+FoamStats foam_pore_stats(const ShapeSpec& s, const PoreSet& P, const FoamCut& cut,
+                          const FoamParams& fp, const FoamStatsOptions& opt = {});
 
 /// Connected pieces of a site set on the lattice (neighbours within 1.01 dx): label per site
 /// (-1 for sites not in the set) and the piece sizes. Exposed for tests.

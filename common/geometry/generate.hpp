@@ -7,6 +7,7 @@
 #include "common/geometry/lattice.hpp"
 #include "common/scene/scene.hpp"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,10 +44,25 @@ struct GenerateOptions {
 };
 
 struct Generation {
-  ParticleStore store;
+  ParticleStore store; ///< the particles; generate_streamed: the columns and metadata, no rows
   std::vector<BodyResult> bodies;
   std::vector<std::string> warnings;
+  std::uint64_t count = 0; ///< particles made
+  bool streamed = false;   ///< by generate_streamed (no lattice sites kept, no lattice stats)
   double seconds = 0;
+};
+
+/// generate_streamed's slabs: about this many index-box positions of a body's lattice at once.
+struct StreamOptions {
+  std::uint64_t slab_sites = 1000000;
+};
+
+/// Where generate_streamed puts the particles: `begin` once, with the file's columns and
+/// metadata (no rows) and the total count, then `rows` for each slab's particles in file order
+/// (the same columns; ids continue).
+struct StreamSink {
+  std::function<void(const ParticleStore& layout, std::uint64_t total)> begin;
+  std::function<void(const ParticleStore& rows)> rows;
 };
 
 /// Makes the particles of every body of the scene, in scene order. Columns: id, x, y, z,
@@ -56,6 +72,17 @@ struct Generation {
 /// InputError naming both unless one lists the other in `cuts` (then the cut body loses its
 /// particles inside the cutter's shape).
 Generation generate(const Scene& scene, const GenerateOptions& opt = {});
+
+/// The particles of generate, the same rows in the same order with the same metadata, made
+/// slab by slab (layers of each body's lattice along its third axis, StreamOptions) and handed
+/// to `sink` without ever holding more than one slab: memory is one slab, the pores (foam
+/// bodies: centres, sizes and the kd-tree) and a fixed overhead, whatever the particle count.
+/// The lattice is walked several times (counting, the alpha solve, the cut, the rows). The
+/// bodies' records hold no lattice sites; foam statistics are foam_pore_stats (no lattice
+/// connectivity or walls). InputError (before `begin`) for what needs every site at once:
+/// lattice = "glass".
+Generation generate_streamed(const Scene& scene, const StreamSink& sink,
+                             const StreamOptions& so = {}, const GenerateOptions& opt = {});
 
 /// "<file>: body 'name'" for messages.
 std::string body_key(const Scene& scene, const BodySpec& b);

@@ -3,6 +3,7 @@
 #include "common/core/error.hpp"
 #include "common/geometry/glass.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sph::geom {
@@ -92,9 +93,11 @@ Vec3 symmetry_offset(const BodyLattice& L, const std::array<bool, 3>& planes, co
     for (int q = 0; q < 3; ++q)
       if (std::abs(std::abs(L.frame.e[q][a]) - 1.0) < 1e-12) k = q;
     if (k < 0)
-      throw InputError(key + ": its lattice axes are not aligned with the symmetry plane normal " +
-                       std::string(1, ax) + " (a tilted cylinder or a lattice_rotation_deg off a multiple of 90 cannot be cut by "
-                       "the plane)");
+      throw InputError(
+          key + ": its lattice axes are not aligned with the symmetry plane normal " +
+          std::string(1, ax) +
+          " (a tilted cylinder or a lattice_rotation_deg off a multiple of 90 cannot be cut by "
+          "the plane)");
     // Any site's coordinate along a, e.g. that of index (0, 0, 0), fixes the phase.
     const double c = L.frame.to_world(L.local(0, 0, 0))[a];
     double phase = (c - point[a]) / L.dx;
@@ -104,22 +107,73 @@ Vec3 symmetry_offset(const BodyLattice& L, const std::array<bool, 3>& planes, co
   return off;
 }
 
+namespace {
+// Calls f(i, j, k, p) for every site of layers [k0, k1) inside the shape, in (k, j, i) order.
+template <class F>
+void walk_layers(const ShapeSpec& s, const BodyLattice& L, const Vec3& offset, std::int32_t k0,
+                 std::int32_t k1, F&& f) {
+  for (std::int32_t k = std::max(k0, 0); k < std::min(k1, L.n[2]); ++k)
+    for (std::int32_t j = 0; j < L.n[1]; ++j)
+      for (std::int32_t i = 0; i < L.n[0]; ++i) {
+        Vec3 p = L.frame.to_world(L.local(i, j, k));
+        for (int a = 0; a < 3; ++a)
+          p[a] += offset[a];
+        if (shape_contains(s, p)) f(i, j, k, p);
+      }
+}
+} // namespace
+
+void fill_layers(const ShapeSpec& s, BodyLattice& L, const Vec3& offset, std::int32_t k0,
+                 std::int32_t k1) {
+  walk_layers(s, L, offset, k0, k1,
+              [&](std::int32_t i, std::int32_t j, std::int32_t k, const Vec3& p) {
+                L.pos.push_back(p);
+                L.ijk.push_back({i, j, k});
+              });
+}
+
+std::size_t count_sites(const ShapeSpec& s, double dx, LatticeKind kind, const Vec3& offset,
+                        double rotation) {
+  const LatticeKind k = kind == LatticeKind::glass ? LatticeKind::cubic : kind;
+  const BodyLattice L = lattice_layout(s, dx, k, rotation);
+  std::size_t n = 0;
+  walk_layers(s, L, offset, 0, L.n[2],
+              [&](std::int32_t, std::int32_t, std::int32_t, const Vec3&) { ++n; });
+  return n;
+}
+
+SlabWalk::SlabWalk(const ShapeSpec& s, const BodyLattice& layout, const Vec3& offset,
+                   std::uint64_t slab_sites)
+    : shape_(s), layout_(layout), offset_(offset) {
+  layout_.pos = {};
+  layout_.ijk = {};
+  const double per_layer = double(layout_.n[0]) * double(layout_.n[1]);
+  layers_ = std::int32_t(std::clamp(std::floor(double(slab_sites) / per_layer), 1.0,
+                                    double(std::max(layout_.n[2], 1))));
+  walk_layers(s, layout_, offset_, 0, layout_.n[2],
+              [&](std::int32_t, std::int32_t, std::int32_t, const Vec3&) { ++sites_; });
+}
+
+void SlabWalk::each(const std::function<void(const BodyLattice&, std::size_t)>& f) const {
+  BodyLattice slab = layout_;
+  std::size_t first = 0;
+  for (std::int32_t k0 = 0; k0 < layout_.n[2]; k0 += layers_) {
+    slab.pos.clear();
+    slab.ijk.clear();
+    fill_layers(shape_, slab, offset_, k0, std::min(layout_.n[2], k0 + layers_));
+    if (slab.size() == 0) continue;
+    f(slab, first);
+    first += slab.size();
+  }
+}
+
 BodyLattice fill_shape(const ShapeSpec& s, double dx, LatticeKind kind, const Vec3& offset,
                        double rotation, std::uint64_t glass_seed) {
   BodyLattice L = lattice_layout(s, dx, kind, rotation);
   double est = estimate_sites(s, dx, kind);
   L.pos.reserve(static_cast<std::size_t>(est * 1.02 + 64));
   L.ijk.reserve(static_cast<std::size_t>(est * 1.02 + 64));
-  for (std::int32_t k = 0; k < L.n[2]; ++k)
-    for (std::int32_t j = 0; j < L.n[1]; ++j)
-      for (std::int32_t i = 0; i < L.n[0]; ++i) {
-        Vec3 p = L.frame.to_world(L.local(i, j, k));
-        for (int a = 0; a < 3; ++a)
-          p[a] += offset[a];
-        if (!shape_contains(s, p)) continue;
-        L.pos.push_back(p);
-        L.ijk.push_back({i, j, k});
-      }
+  fill_layers(s, L, offset, 0, L.n[2]);
   if (kind == LatticeKind::glass) {
     GlassOptions o;
     o.seed = glass_seed;

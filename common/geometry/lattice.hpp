@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,14 @@ double estimate_sites(const ShapeSpec& s, double dx, LatticeKind k);
 /// is the cubic fill relaxed by relax_glass with `glass_seed`.
 BodyLattice fill_shape(const ShapeSpec& s, double dx, LatticeKind k, const Vec3& offset = {},
                        double rotation = 0, std::uint64_t glass_seed = 1);
+/// The sites of index layers k in [k0, k1) of fill_shape's lattice (same positions, same order),
+/// appended to `L` (a lattice_layout of the shape); for the slabs of a streamed generation.
+/// No glass relaxation (that needs every site at once).
+void fill_layers(const ShapeSpec& s, BodyLattice& L, const Vec3& offset, std::int32_t k0,
+                 std::int32_t k1);
+/// The number of sites fill_shape would keep (without storing them; a glass has the cubic's).
+std::size_t count_sites(const ShapeSpec& s, double dx, LatticeKind k, const Vec3& offset = {},
+                        double rotation = 0);
 /// The layout fill_shape uses (frame, pitch, index box, centre index), without sites.
 BodyLattice lattice_layout(const ShapeSpec& s, double dx, LatticeKind k, double rotation = 0);
 /// The offset that puts the sites of a cubic lattice half a spacing off each symmetry plane
@@ -63,6 +72,30 @@ BodyLattice lattice_layout(const ShapeSpec& s, double dx, LatticeKind k, double 
 /// aligned with a plane's normal.
 Vec3 symmetry_offset(const BodyLattice& layout, const std::array<bool, 3>& planes,
                      const Vec3& point, const std::string& key);
+
+/// A body's lattice walked in slabs of whole index layers along its third axis (foamgen
+/// --stream): slab after slab the sites of fill_shape (no glass), in its order, without holding
+/// more than one slab. A slab has about `slab_sites` index-box positions (at least one layer).
+class SlabWalk {
+public:
+  SlabWalk(const ShapeSpec& s, const BodyLattice& layout, const Vec3& offset,
+           std::uint64_t slab_sites);
+  /// Sites of the whole lattice (counted by the constructor).
+  std::size_t sites() const { return sites_; }
+  const BodyLattice& layout() const { return layout_; }
+  const ShapeSpec& shape() const { return shape_; }
+  std::int32_t layers_per_slab() const { return layers_; }
+  /// Calls f(slab, first) for each non-empty slab in order: `slab` is the layout with the sites
+  /// of the slab's layers, `first` the lattice index of its first site.
+  void each(const std::function<void(const BodyLattice& slab, std::size_t first)>& f) const;
+
+private:
+  ShapeSpec shape_;
+  BodyLattice layout_;
+  Vec3 offset_{};
+  std::int32_t layers_ = 1;
+  std::size_t sites_ = 0;
+};
 
 /// Index offsets (di, dj, dk) in [-1, 1]^3 \ {0} of the lattice neighbours within
 /// 1.01 dx of a site, for each of the four (j, k) parity classes: [2*(k&1) + (j&1)].

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 namespace sph::geom {
@@ -44,7 +45,8 @@ OutputPaths output_paths(const std::string& particle_file) {
 std::string foam_report_json(const Scene& scene, const Generation& g) {
   std::ostringstream o;
   o << "{\n  \"scene\": " << jstr(scene.name) << ",\n";
-  o << "  \"particles\": " << g.store.size() << ",\n";
+  o << "  \"particles\": " << g.count << ",\n";
+  if (g.streamed) o << "  \"streamed\": true,\n";
   o << "  \"time_s\": " << jnum(g.seconds, 4) << ",\n";
   o << "  \"bodies\": [";
   for (std::size_t i = 0; i < g.bodies.size(); ++i) {
@@ -53,7 +55,8 @@ std::string foam_report_json(const Scene& scene, const Generation& g) {
       << ", \"material\": " << jstr(R.material)
       << ", \"lattice\": " << jstr(lattice_name(R.lattice.kind))
       << ", \"lattice_rotation_deg\": " << jnum(R.lattice.rotation * 180.0 / M_PI)
-      << ", \"spacing_m\": " << jnum(R.spacing) << ", \"spacing_nominal_m\": " << jnum(R.spacing_nominal)
+      << ", \"spacing_m\": " << jnum(R.spacing)
+      << ", \"spacing_nominal_m\": " << jnum(R.spacing_nominal)
       << ", \"smoothing_length_m\": " << jnum(R.smoothing_length)
       << ", \"lattice_sites\": " << R.lattice_sites << ", \"particles\": " << R.particles
       << ", \"removed_by_cuts\": " << R.removed_by_cuts << ", \"mass_kg\": " << jnum(R.mass)
@@ -102,15 +105,21 @@ std::string foam_report_json(const Scene& scene, const Generation& g) {
       for (std::size_t k = 0; k < s.hist_counts.size(); ++k)
         o << (k ? ", " : "") << s.hist_counts[k];
       o << "]},\n";
-      o << "      \"void_sites\": " << s.void_sites << ",\n";
-      o << "      \"open_share\": " << jnum(s.open_share, 6) << ",\n";
-      o << "      \"closed_void_regions\": " << s.closed_voids << ",\n";
+      // The lattice's fields are null where they were not computed (a streamed generation).
+      const bool ls = s.lattice_stats;
+      auto lat = [&](const std::string& v) { return ls ? v : std::string("null"); };
+      if (!ls)
+        o << "      \"lattice_statistics\": \"not computed: the foam was generated in slabs "
+             "(foamgen --stream)\",\n";
+      o << "      \"void_sites\": " << lat(std::to_string(s.void_sites)) << ",\n";
+      o << "      \"open_share\": " << lat(jnum(s.open_share, 6)) << ",\n";
+      o << "      \"closed_void_regions\": " << lat(std::to_string(s.closed_voids)) << ",\n";
       o << "      \"open_share_pore_graph\": " << jnum(s.open_share_pores, 6) << ",\n";
-      o << "      \"solid_pieces\": " << s.solid_pieces << ",\n";
-      o << "      \"largest_piece_share\": " << jnum(s.largest_piece_share, 8) << ",\n";
-      o << "      \"holds_together\": " << (s.holds_together ? "true" : "false") << ",\n";
-      o << "      \"wall_particles_median\": " << jnum(s.wall_particles_median) << ",\n";
-      o << "      \"thin_wall_share\": " << jnum(s.thin_wall_share, 6) << ",\n";
+      o << "      \"solid_pieces\": " << lat(std::to_string(s.solid_pieces)) << ",\n";
+      o << "      \"largest_piece_share\": " << lat(jnum(s.largest_piece_share, 8)) << ",\n";
+      o << "      \"holds_together\": " << lat(s.holds_together ? "true" : "false") << ",\n";
+      o << "      \"wall_particles_median\": " << lat(jnum(s.wall_particles_median)) << ",\n";
+      o << "      \"thin_wall_share\": " << lat(jnum(s.thin_wall_share, 6)) << ",\n";
       o << "      \"irregularity\": {\"nearest_neighbour_over_d\": {\"mean\": "
         << jnum(s.nn_mean, 4) << ", \"cv\": " << jnum(s.nn_cv, 4)
         << ", \"p05\": " << jnum(s.nn_p05, 4) << ", \"p50\": " << jnum(s.nn_p50, 4)
@@ -156,10 +165,15 @@ std::string foam_summary(const Generation& g) {
       o << "    pores: " << s.pores_in_body << " (" << s.pores_cut_surface
         << " cut by the surface), "
         << "diameter " << fmt("%.4g", s.pore_d_mean * 1e3) << " +- "
-        << fmt("%.3g", s.pore_d_std * 1e3) << " mm; open share " << fmt("%.3f", s.open_share)
-        << "; largest solid piece " << fmt("%.4f", s.largest_piece_share) << " ("
-        << (s.holds_together ? "holds together" : "DOES NOT hold together") << "); walls "
-        << fmt("%.0f", s.wall_particles_median) << " particles across\n";
+        << fmt("%.3g", s.pore_d_std * 1e3) << " mm";
+      if (s.lattice_stats)
+        o << "; open share " << fmt("%.3f", s.open_share) << "; largest solid piece "
+          << fmt("%.4f", s.largest_piece_share) << " ("
+          << (s.holds_together ? "holds together" : "DOES NOT hold together") << "); walls "
+          << fmt("%.0f", s.wall_particles_median) << " particles across\n";
+      else
+        o << "; open share by the pore graph " << fmt("%.3f", s.open_share_pores)
+          << " (lattice connectivity and walls not computed in slabs)\n";
       o << "    arrangement: nearest pore " << fmt("%.3f", s.nn_mean) << " d (cv "
         << fmt("%.3f", s.nn_cv) << "), " << fmt("%.2f", s.windows_per_pore)
         << " windows per pore of " << fmt("%.3f", s.window_mean) << " d (cv "
@@ -172,7 +186,8 @@ std::string foam_summary(const Generation& g) {
       o << "\n";
     }
   }
-  o << "  " << g.store.size() << " particles in " << fmt("%.2f", g.seconds) << " s\n";
+  o << "  " << g.count << " particles in " << fmt("%.2f", g.seconds) << " s"
+    << (g.streamed ? " (in slabs)" : "") << "\n";
   return o.str();
 }
 
@@ -264,6 +279,50 @@ OutputPaths write_outputs(const Scene& scene, Generation& g, const std::string& 
     for (const auto& [t, f] : staged)
       commit_temp(t, f);
   } catch (...) {
+    std::error_code ec;
+    for (const auto& [t, f] : staged)
+      std::filesystem::remove(t, ec);
+    throw;
+  }
+  return P;
+}
+
+OutputPaths write_outputs_streamed(const Scene& scene, Generation& g,
+                                   const std::string& particle_file, const std::string& producer,
+                                   const StreamOptions& so, const GenerateOptions& opt) {
+  OutputPaths P = output_paths(particle_file);
+  P.vtu.clear();
+  P.png.clear();
+  std::vector<std::pair<std::string, std::string>> staged; // (tmp, final)
+  auto stage = [&](const std::string& final_path) {
+    std::string t = temp_name(final_path);
+    staged.emplace_back(t, final_path);
+    return t;
+  };
+  std::unique_ptr<ParticleFileWriter> file;
+  StreamSink sink;
+  sink.begin = [&](const ParticleStore& layout, std::uint64_t total) {
+    std::filesystem::path dir = std::filesystem::path(particle_file).parent_path();
+    if (!dir.empty()) make_dirs(dir.string());
+    ParticleStore meta = layout;
+    meta.meta.scene_toml = scene.resolved_toml();
+    meta.meta.geometry = geometry_record(scene);
+    meta.meta.producer = producer;
+    file = std::make_unique<ParticleFileWriter>(stage(P.particles), meta, total);
+  };
+  sink.rows = [&](const ParticleStore& rows) { file->append(rows); };
+  try {
+    g = generate_streamed(scene, sink, so, opt);
+    g.store.meta.scene_toml = scene.resolved_toml();
+    g.store.meta.geometry = geometry_record(scene);
+    g.store.meta.producer = producer;
+    file->commit();
+    write_text_atomic(stage(P.scene), g.store.meta.scene_toml);
+    write_text_atomic(stage(P.report), foam_report_json(scene, g));
+    for (const auto& [t, f] : staged)
+      commit_temp(t, f);
+  } catch (...) {
+    file.reset();
     std::error_code ec;
     for (const auto& [t, f] : staged)
       std::filesystem::remove(t, ec);

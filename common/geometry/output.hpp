@@ -37,4 +37,11 @@ bool write_section_picture(const std::string& path, const Generation& g);
 OutputPaths write_outputs(const Scene& scene, Generation& g, const std::string& particle_file,
                           const std::string& producer);
 
+/// foamgen --stream: generate_streamed into `g` with the particle file written slab by slab
+/// (ParticleFileWriter), then the resolved scene and the report; no VTK file and no section
+/// picture (they need every particle at once). Staged and renamed like write_outputs.
+OutputPaths write_outputs_streamed(const Scene& scene, Generation& g,
+                                   const std::string& particle_file, const std::string& producer,
+                                   const StreamOptions& so, const GenerateOptions& opt = {});
+
 } // namespace sph::geom

@@ -883,4 +883,59 @@ void write_particles_parts(const std::string& path, const ParticleStore& part, s
   comm.barrier(); // every rank returns with the file in place
 }
 
+ParticleFileWriter::ParticleFileWriter(const std::string& path, const ParticleStore& layout,
+                                       std::uint64_t total, unsigned flag_mask)
+    : path_(path), tmp_(temp_name(path)), total_(total), mask_(flag_mask) {
+  check_writable(path, layout, flag_mask);
+  silence_hdf5_errors();
+  // The metadata and columns only: the rows come with append().
+  for (const auto& c : layout.columns())
+    layout_.add(c.name, c.type, c.flags, c.unit);
+  layout_.meta = layout.meta;
+  layout_.set_next_id(layout.next_id());
+  for (const auto& c : layout_.columns())
+    if (written(c, mask_)) hash_.push_back(kFnvOffset);
+  try {
+    create_parts_file(tmp_, layout_, mask_, total_);
+  } catch (const std::exception& e) {
+    std::remove(tmp_.c_str());
+    throw RuntimeFailure("cannot write particle file '" + path_ + "': " + e.what());
+  }
+}
+
+ParticleFileWriter::~ParticleFileWriter() {
+  if (!done_) std::remove(tmp_.c_str());
+}
+
+void ParticleFileWriter::append(const ParticleStore& rows) {
+  auto same = rows.columns().size() == layout_.columns().size();
+  for (std::size_t k = 0; same && k < rows.columns().size(); ++k)
+    same = rows.columns()[k].name == layout_.columns()[k].name &&
+           rows.columns()[k].type == layout_.columns()[k].type &&
+           rows.columns()[k].flags == layout_.columns()[k].flags;
+  if (!same || done_ || written_ + rows.size() > total_)
+    throw RuntimeFailure("cannot write particle file '" + path_ +
+                         "': internal: rows that do not fit the file (columns or count)");
+  try {
+    write_part_rows(tmp_, rows, mask_, written_, total_, hash_);
+  } catch (const std::exception& e) {
+    throw RuntimeFailure("cannot write particle file '" + path_ + "': " + e.what());
+  }
+  written_ += rows.size();
+}
+
+void ParticleFileWriter::commit() {
+  if (done_ || written_ != total_)
+    throw RuntimeFailure("cannot write particle file '" + path_ +
+                         "': internal: " + std::to_string(written_) + " of " +
+                         std::to_string(total_) + " rows written");
+  try {
+    finish_parts(tmp_, layout_, mask_, hash_);
+  } catch (const std::exception& e) {
+    throw RuntimeFailure("cannot write particle file '" + path_ + "': " + e.what());
+  }
+  done_ = true;
+  commit_temp(tmp_, path_);
+}
+
 } // namespace sph

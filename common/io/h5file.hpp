@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace sph {
 
@@ -45,6 +46,34 @@ ParticleStore read_particles_share(const std::string& path, const Comm& comm,
 /// them and renames. No rank holds more than its part. Throws RuntimeFailure as write_particles.
 void write_particles_parts(const std::string& path, const ParticleStore& part, std::uint64_t first,
                            std::uint64_t total, const Comm& comm, unsigned flag_mask = kWrite);
+
+/// A particle file written in parts by one process (foamgen --stream): the constructor creates
+/// the file under a temporary name with `layout`'s metadata and columns (no rows needed; its
+/// next_id is written) and every dataset at its final size `total`; append() writes the next
+/// rows (a store with the same columns) as hyperslabs, continuing each column's checksum;
+/// commit() checks that all `total` rows came, stores the checksums and renames the file onto
+/// `path`. Dataset-identical to write_particles of all rows at once (h5diff: no difference).
+/// Destroyed before commit() (an error), it removes the temporary: no half-written file.
+/// RuntimeFailure naming the path on any error.
+class ParticleFileWriter {
+public:
+  ParticleFileWriter(const std::string& path, const ParticleStore& layout, std::uint64_t total,
+                     unsigned flag_mask = kWrite);
+  ~ParticleFileWriter();
+  ParticleFileWriter(const ParticleFileWriter&) = delete;
+  ParticleFileWriter& operator=(const ParticleFileWriter&) = delete;
+  void append(const ParticleStore& rows);
+  void commit();
+  std::uint64_t rows_written() const { return written_; }
+
+private:
+  std::string path_, tmp_;
+  ParticleStore layout_;
+  std::uint64_t total_ = 0, written_ = 0;
+  unsigned mask_ = kWrite;
+  std::vector<std::uint64_t> hash_;
+  bool done_ = false;
+};
 
 /// 64-bit FNV-1a over `n` bytes, continuing from `h` (start with kFnvOffset).
 inline constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
