@@ -519,6 +519,57 @@ TEST(H5File, WrittenInPartsReadsAsAWholeWrite) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
 }
 
+// foamgen --stream's writer: rows appended in slabs of uneven sizes give the file of one whole
+// write (same values, checksums, metadata and next_id); an unfinished writer leaves nothing.
+TEST(H5File, WriterInSlabsReadsAsAWholeWrite) {
+  TempDir dir;
+  ParticleStore ps = sample_store(1500);
+  ps.meta.body_names = {"a", "b"};
+  ps.meta.step = 7;
+  auto rows = [&](std::uint64_t a, std::uint64_t b) {
+    ParticleStore part = ps;
+    std::vector<std::uint8_t> in(ps.size(), 0);
+    for (std::uint64_t i = a; i < b; ++i)
+      in[i] = 1;
+    part.keep(in);
+    return part;
+  };
+  const std::string f = dir.file("slabs.h5"), w = dir.file("whole.h5");
+  {
+    ParticleFileWriter out(f, rows(0, 0), ps.size());
+    for (auto [a, b] : {std::pair<std::uint64_t, std::uint64_t>{0, 1}, {1, 700}, {700, 700},
+                        {700, 1499}, {1499, 1500}})
+      out.append(rows(a, b));
+    EXPECT_FALSE(fs::exists(f)); // under its temporary name until commit
+    out.commit();
+  }
+  write_particles(w, ps);
+  ParticleStore back = read_particles(f);
+  expect_same(ps, back, kWrite);
+  expect_same(read_particles(w), back, kWrite);
+  EXPECT_EQ(back.next_id(), ps.next_id());
+  EXPECT_EQ(back.meta.body_names, ps.meta.body_names);
+  EXPECT_EQ(back.meta.step, 7);
+  // Too few rows: commit refuses; too many or other columns: append refuses; the writer then
+  // removes its temporary and the old file stays.
+  const std::string before = slurp(f);
+  {
+    ParticleFileWriter out(f, ps, ps.size());
+    out.append(rows(0, 10));
+    EXPECT_TRUE(contains(error_of<RuntimeFailure>([&] { out.commit(); }), "10 of 1500"));
+  }
+  {
+    ParticleFileWriter out(f, ps, 5);
+    EXPECT_TRUE(contains(error_of<RuntimeFailure>([&] { out.append(rows(0, 6)); }), f));
+    ParticleStore other = rows(0, 2);
+    other.add("extra", ColumnType::f64, kWrite);
+    EXPECT_TRUE(contains(error_of<RuntimeFailure>([&] { out.append(other); }), "columns"));
+  }
+  EXPECT_EQ(slurp(f), before);
+  for (auto& e : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
 TEST(H5File, ShareReaderChecksTheChecksums) {
   TempDir dir;
   std::string f = dir.file("p.h5");
