@@ -108,18 +108,26 @@ Vec3 symmetry_offset(const BodyLattice& L, const std::array<bool, 3>& planes, co
 }
 
 namespace {
-// Calls f(i, j, k, p) for every site of layers [k0, k1) inside the shape, in (k, j, i) order.
+// Calls f(i, j, k, p) for every site inside the shape in the lattice rows q = k n[1] + j of
+// [q0, q1), in (k, j, i) order.
+template <class F>
+void walk_rows(const ShapeSpec& s, const BodyLattice& L, const Vec3& offset, std::int64_t q0,
+               std::int64_t q1, F&& f) {
+  const std::int64_t rows = std::int64_t(L.n[1]) * L.n[2];
+  for (std::int64_t q = std::max<std::int64_t>(q0, 0); q < std::min(q1, rows); ++q) {
+    const std::int32_t k = std::int32_t(q / L.n[1]), j = std::int32_t(q % L.n[1]);
+    for (std::int32_t i = 0; i < L.n[0]; ++i) {
+      Vec3 p = L.frame.to_world(L.local(i, j, k));
+      for (int a = 0; a < 3; ++a)
+        p[a] += offset[a];
+      if (shape_contains(s, p)) f(i, j, k, p);
+    }
+  }
+}
 template <class F>
 void walk_layers(const ShapeSpec& s, const BodyLattice& L, const Vec3& offset, std::int32_t k0,
                  std::int32_t k1, F&& f) {
-  for (std::int32_t k = std::max(k0, 0); k < std::min(k1, L.n[2]); ++k)
-    for (std::int32_t j = 0; j < L.n[1]; ++j)
-      for (std::int32_t i = 0; i < L.n[0]; ++i) {
-        Vec3 p = L.frame.to_world(L.local(i, j, k));
-        for (int a = 0; a < 3; ++a)
-          p[a] += offset[a];
-        if (shape_contains(s, p)) f(i, j, k, p);
-      }
+  walk_rows(s, L, offset, std::int64_t(k0) * L.n[1], std::int64_t(k1) * L.n[1], f);
 }
 } // namespace
 
@@ -147,9 +155,7 @@ SlabWalk::SlabWalk(const ShapeSpec& s, const BodyLattice& layout, const Vec3& of
     : shape_(s), layout_(layout), offset_(offset) {
   layout_.pos = {};
   layout_.ijk = {};
-  const double per_layer = double(layout_.n[0]) * double(layout_.n[1]);
-  layers_ = std::int32_t(std::clamp(std::floor(double(slab_sites) / per_layer), 1.0,
-                                    double(std::max(layout_.n[2], 1))));
+  rows_ = std::int64_t(std::max(1.0, std::floor(double(slab_sites) / double(layout_.n[0]))));
   walk_layers(s, layout_, offset_, 0, layout_.n[2],
               [&](std::int32_t, std::int32_t, std::int32_t, const Vec3&) { ++sites_; });
 }
@@ -157,10 +163,15 @@ SlabWalk::SlabWalk(const ShapeSpec& s, const BodyLattice& layout, const Vec3& of
 void SlabWalk::each(const std::function<void(const BodyLattice&, std::size_t)>& f) const {
   BodyLattice slab = layout_;
   std::size_t first = 0;
-  for (std::int32_t k0 = 0; k0 < layout_.n[2]; k0 += layers_) {
+  const std::int64_t rows = std::int64_t(layout_.n[1]) * layout_.n[2];
+  for (std::int64_t q0 = 0; q0 < rows; q0 += rows_) {
     slab.pos.clear();
     slab.ijk.clear();
-    fill_layers(shape_, slab, offset_, k0, std::min(layout_.n[2], k0 + layers_));
+    walk_rows(shape_, slab, offset_, q0, std::min(rows, q0 + rows_),
+              [&](std::int32_t i, std::int32_t j, std::int32_t k, const Vec3& p) {
+                slab.pos.push_back(p);
+                slab.ijk.push_back({i, j, k});
+              });
     if (slab.size() == 0) continue;
     f(slab, first);
     first += slab.size();

@@ -57,8 +57,7 @@ double estimate_sites(const ShapeSpec& s, double dx, LatticeKind k);
 BodyLattice fill_shape(const ShapeSpec& s, double dx, LatticeKind k, const Vec3& offset = {},
                        double rotation = 0, std::uint64_t glass_seed = 1);
 /// The sites of index layers k in [k0, k1) of fill_shape's lattice (same positions, same order),
-/// appended to `L` (a lattice_layout of the shape); for the slabs of a streamed generation.
-/// No glass relaxation (that needs every site at once).
+/// appended to `L` (a lattice_layout of the shape). No glass relaxation.
 void fill_layers(const ShapeSpec& s, BodyLattice& L, const Vec3& offset, std::int32_t k0,
                  std::int32_t k1);
 /// The number of sites fill_shape would keep (without storing them; a glass has the cubic's).
@@ -73,9 +72,10 @@ BodyLattice lattice_layout(const ShapeSpec& s, double dx, LatticeKind k, double 
 Vec3 symmetry_offset(const BodyLattice& layout, const std::array<bool, 3>& planes,
                      const Vec3& point, const std::string& key);
 
-/// A body's lattice walked in slabs of whole index layers along its third axis (foamgen
-/// --stream): slab after slab the sites of fill_shape (no glass), in its order, without holding
-/// more than one slab. A slab has about `slab_sites` index-box positions (at least one layer).
+/// A body's lattice walked in slabs (foamgen --stream): slab after slab the sites of fill_shape
+/// (no glass), in its order, without holding more than one slab. A slab is a run of whole
+/// lattice rows (the sites of one (j, k), along the first frame axis) of about `slab_sites`
+/// index-box positions, at least one row: the rows of a layer, then the next layer's.
 class SlabWalk {
 public:
   SlabWalk(const ShapeSpec& s, const BodyLattice& layout, const Vec3& offset,
@@ -84,16 +84,16 @@ public:
   std::size_t sites() const { return sites_; }
   const BodyLattice& layout() const { return layout_; }
   const ShapeSpec& shape() const { return shape_; }
-  std::int32_t layers_per_slab() const { return layers_; }
+  std::int64_t rows_per_slab() const { return rows_; }
   /// Calls f(slab, first) for each non-empty slab in order: `slab` is the layout with the sites
-  /// of the slab's layers, `first` the lattice index of its first site.
+  /// of the slab's rows, `first` the lattice index of its first site.
   void each(const std::function<void(const BodyLattice& slab, std::size_t first)>& f) const;
 
 private:
   ShapeSpec shape_;
   BodyLattice layout_;
   Vec3 offset_{};
-  std::int32_t layers_ = 1;
+  std::int64_t rows_ = 1;
   std::size_t sites_ = 0;
 };
 

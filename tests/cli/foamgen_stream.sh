@@ -5,14 +5,14 @@
 # (a) Identity: the streamed file is the in-memory one (h5diff: no difference, checksums and
 #     metadata included) for a quarter model (symmetry planes) of a sphere, a plate and a foam
 #     whose alpha is solved, and for an hcp scene of bodies that cut each other (one a foam of
-#     given alpha), a homogenised foam and a fitted spacing; slabs of one lattice layer (every
-#     slab boundary runs through pores several layers across) and of 7777 sites.
+#     given alpha), a homogenised foam and a fitted spacing; slabs of one lattice row (every
+#     slab boundary runs through pores several rows across) and of 7777 sites (the hcp scene).
 # (b) Memory: the peak RSS of a foam plate of N and of 4N particles. A process that holds every
 #     particle grows by at least the bytes of the 3N extra particles' data (G), the in-memory
 #     path by several times that (the store, the lattice, its masks and the VTK buffers): the
 #     test checks > G, which shows the bound below can fail. The streamed process holds one slab
 #     (fixed size), the pores (about 200 bytes each, one pore per some 90 particles here: 1-2 %
-#     of G; measured 0.01 G at 10 x 10 mm and 20 x 20 mm) and fixed buffers: the test asserts growth < 0.3 G (room for allocator noise).
+#     of G; measured 0.01 G at 10 x 10 mm and 20 x 20 mm, 0.06 G at 6 x 6 mm and 12 x 12 mm) and fixed buffers: the test asserts growth < 0.3 G (room for allocator noise).
 # (c) Bad input exits 2 before anything is written: no file under the output name, no
 #     temporary, and an older file there stays as it was.
 set -u
@@ -27,7 +27,9 @@ FG=("$BIN/foamgen" -q --threads 2)
 # (a) identity
 for s in stream-quarter stream-cuts; do
   "${FG[@]}" "$D/$s.toml" -o "$T/$s/mem.h5" 2>/dev/null || fail "$s in memory"
-  for slab in 1 7777; do
+  slabs=(1 7777)
+  [ $s = stream-quarter ] && slabs=(1) # its alpha solve is the slow part: the thinnest slabs only
+  for slab in "${slabs[@]}"; do
     "${FG[@]}" "$D/$s.toml" -o "$T/$s/s$slab.h5" --stream --slab-sites $slab 2>/dev/null ||
       fail "$s streamed ($slab sites a slab)"
     h5diff "$T/$s/mem.h5" "$T/$s/s$slab.h5" > "$T/diff" 2>&1 ||
@@ -36,6 +38,23 @@ for s in stream-quarter stream-cuts; do
   [ ! -e "$T/$s/s1.vtu" ] && [ ! -e "$T/$s/s1.section.png" ] || fail "$s: --stream wrote a .vtu or picture"
   grep -q '"streamed": true' "$T/$s/s1.foam.json" || fail "$s: the report does not say streamed"
   cmp -s "$T/$s/mem.scene.toml" "$T/$s/s1.scene.toml" || fail "$s: resolved scenes differ"
+  # The report: the same bodies and pore statistics; the lattice's fields null.
+  python3 - "$T/$s/mem.foam.json" "$T/$s/s1.foam.json" <<'PY' || fail "$s: reports differ"
+import json, sys
+m, s = (json.load(open(f)) for f in sys.argv[1:])
+lattice = {"void_sites", "open_share", "closed_void_regions", "solid_pieces", "largest_piece_share",
+           "holds_together", "wall_particles_median", "thin_wall_share"}
+skip = {"time_s", "kd_tree_passes", "warnings", "lattice_statistics"}
+assert [{k: v for k, v in b.items()} for b in m["bodies"]] == s["bodies"], "bodies differ"
+assert m["particles"] == s["particles"]
+for a, b in zip(m["foams"], s["foams"], strict=True):
+    for k in a.keys() | b.keys():
+        if k in skip: continue
+        if k in lattice:
+            assert b[k] is None, f"{k} given in the streamed report"
+        else:
+            assert a[k] == b[k], f"{k}: {a[k]} in memory, {b[k]} streamed"
+PY
   echo "$s: $(h5dump -a /count "$T/$s/mem.h5" | awk '/\(0\)/ {print $2}') particles, streamed = in memory"
 done
 grep -q '"removed_by_cuts": [1-9]' "$T/stream-cuts/mem.foam.json" || fail "stream-cuts: nothing cut"
