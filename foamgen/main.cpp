@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
                "section picture, no lattice statistics in the report; docs/foam-model.md)");
   app.add_option("--slab-sites", slab_sites,
                  "with --stream: lattice positions per slab (default 1000000; at least one "
-                 "layer of the body's lattice)")
+                 "row of the body's lattice)")
       ->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "OpenMP threads; 0 = all cores (default)")
       ->check(CLI::NonNegativeNumber);

@@ -38,6 +38,7 @@ std::vector<std::uint8_t> inside_other(const BodyResult& a, const std::vector<st
   count = c;
   return in;
 }
+
 // A body's checks and lattice layout: everything before its sites are made (both paths).
 struct BodyPlan {
   BodyResult R;
@@ -476,14 +477,16 @@ Generation generate_streamed(const Scene& scene, const StreamSink& sink, const S
       R.pores = generate_pores(*R.foam, b.shape);
       R.cut = cut_foam_slabs(W, *R.pores, *R.foam, fkey);
       base_kept[bi] = R.cut->kept;
-      pores[bi] = std::make_unique<PoreIndex>(R.pores->center, R.cut->radii);
-      edge[bi] = pore_block_edge(*R.pores, R.lattice);
       R.seconds_foam = since(t0);
       if (opt.foam_stats) {
         t0 = Clock::now();
         R.stats = foam_pore_stats(b.shape, *R.pores, *R.cut, *R.foam, opt.stats);
         R.seconds_stats = since(t0);
       }
+      // The pores at the cut's radii for the later walks (built after the statistics, whose
+      // own index and pore pairs would otherwise sit beside it).
+      pores[bi] = std::make_unique<PoreIndex>(R.pores->center, R.cut->radii);
+      edge[bi] = pore_block_edge(*R.pores, R.lattice);
     }
     G.bodies.push_back(std::move(R));
   }

@@ -1,6 +1,7 @@
 // foamgen's core: the scene's bodies turned into particles (lattice fill, foam pores, cuts
 // between overlapping bodies) in one ParticleStore with the standard columns, plus a record
-// of each body (lattice, pores, foam report) for the report, the VTK file and the picture.
+// of each body (lattice, pores, foam report) for the report, the VTK file and the picture; or
+// the same particles slab by slab into a sink (foamgen --stream, docs/foam-model.md "At scale").
 #pragma once
 #include "common/core/particles.hpp"
 #include "common/geometry/foam.hpp"
