@@ -178,6 +178,10 @@ if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME mpi.memory COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi/memory.sh
                                    ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
   set_tests_properties(mpi.memory PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE)
+  # foamgen --stream on 2 and 3 ranks against one process (tests/mpi/foamgen.sh).
+  add_test(NAME mpi.foamgen COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi/foamgen.sh
+                                    ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi.foamgen PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 
 # libFuzzer targets (make fuzz builds and runs them; tests/fuzz/run.sh).

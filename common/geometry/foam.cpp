@@ -230,6 +230,20 @@ void cut_slab(const BodyLattice& slab, const PoreIndex& idx, int edge,
 
 namespace {
 
+// Every rank's doubles, in rank order, on every rank (one rank: `mine`).
+std::vector<double> gather_all(const Comm& comm, std::vector<double> mine) {
+  if (!comm.distributed()) return mine;
+  std::vector<char> buf(mine.size() * sizeof(double));
+  std::memcpy(buf.data(), mine.data(), buf.size());
+  std::vector<double> all;
+  for (const auto& b : comm.allgather(buf)) {
+    const std::size_t n = b.size() / sizeof(double);
+    all.resize(all.size() + n);
+    std::memcpy(all.data() + all.size() - n, b.data(), b.size());
+  }
+  return all;
+}
+
 // Order statistics of the critical alphas of a lattice too large to hold them (cut_foam_slabs):
 // the values (>= 0, so their bit patterns sort like them) are recomputed by passes over the
 // slabs. A pass histograms the bit patterns in 2^20 bins; the bins holding the two ends of the
@@ -256,7 +270,7 @@ public:
 
   /// Ranks [r0, r1] of the values, given the first-level histogram `top` of them all.
   RankSelect(const Pass& pass, const std::vector<std::uint64_t>& top, std::uint64_t r0,
-             std::uint64_t r1)
+             std::uint64_t r1, const Comm& comm)
       : r0_(r0) {
     End e[2];
     const std::uint64_t rank[2] = {r0, r1};
@@ -281,7 +295,10 @@ public:
         }
       });
       for (int q = 0; q < 2; ++q)
-        if (!e[q].done) narrow(e[q], h[q], e[q].klo, e[q].shift, rank[q]);
+        if (!e[q].done) {
+          comm.allreduce(h[q].data(), int(h[q].size()), Comm::Op::sum);
+          narrow(e[q], h[q], e[q].klo, e[q].shift, rank[q]);
+        }
     }
     // A one-value end bin over the cap stays a run; the rest is collected.
     const bool run0 = e[0].count > kCap, run1 = e[1].count > kCap;
@@ -294,6 +311,7 @@ public:
         v.push_back(a[i]);
       }
     });
+    v = gather_all(comm, std::move(v));
     std::sort(v.begin(), v.end());
     base_ = e[0].base;
     if (run0) runs_.push_back({value(e[0].klo), e[0].count});
@@ -354,7 +372,7 @@ private:
 } // namespace
 
 FoamCut cut_foam_slabs(const SlabWalk& W, const PoreSet& P, const FoamParams& fp,
-                       const std::string& key, double tolerance) {
+                       const std::string& key, double tolerance, const Comm& comm) {
   FoamCut c;
   c.total = W.sites();
   c.target = fp.target;
@@ -396,6 +414,7 @@ FoamCut cut_foam_slabs(const SlabWalk& W, const PoreSet& P, const FoamParams& fp
     std::vector<double> a(sub.size());
     if (idx.size())
       idx.max_ratio_many(sub.data(), sub.size(), idx.max_radius() / P.alpha_floor, a.data());
+    a = gather_all(comm, std::move(a));
     std::sort(a.begin(), a.end());
     std::size_t q =
         std::min(a.size() - 1, std::size_t(std::max(0.0, std::ceil(target * a.size()) - 1)));
@@ -412,6 +431,12 @@ FoamCut cut_foam_slabs(const SlabWalk& W, const PoreSet& P, const FoamParams& fp
           ++top[RankSelect::top_bin(A[i])];
         }
       });
+      {
+        std::uint64_t k = kept_lo;
+        comm.allreduce(&k, 1, Comm::Op::sum);
+        kept_lo = std::size_t(k);
+        comm.allreduce(top.data(), int(top.size()), Comm::Op::sum);
+      }
       if (double(kept_lo) / N > target + 0.5 * tolerance && lo > P.alpha_floor) {
         lo = std::max(P.alpha_floor, lo * 0.8);
         continue;
@@ -438,7 +463,7 @@ FoamCut cut_foam_slabs(const SlabWalk& W, const PoreSet& P, const FoamParams& fp
                              " sites, too many to solve in slabs (foamgen --stream); give "
                              "alpha instead, or run foamgen without --stream");
         }
-        const RankSelect S(pass, top, w0, std::min(w1, N - 1));
+        const RankSelect S(pass, top, w0, std::min(w1, N - 1), comm);
         auto feasible = [&](std::size_t k, double& alpha) {
           if (k < std::max<std::size_t>(kept_lo, 1) || k > N || k < w0 + 1 || k > w1) return false;
           double a0 = std::max(lo, S.at(k - 1));
@@ -488,6 +513,7 @@ FoamCut cut_foam_slabs(const SlabWalk& W, const PoreSet& P, const FoamParams& fp
       removed += r;
   });
   ++c.tree_passes;
+  removed = std::size_t(comm.sum(std::uint64_t(removed)));
   c.kept = N - removed;
   c.density_count = double(c.kept) / double(N);
   if (c.target && std::abs(c.density_count - *c.target) > tolerance) {

@@ -6,6 +6,7 @@
 #include "common/geometry/lattice.hpp"
 #include "common/geometry/pore_index.hpp"
 #include "common/geometry/pores.hpp"
+#include "common/parallel/comm.hpp"
 
 #include <array>
 #include <cstdint>
@@ -40,8 +41,10 @@ FoamCut cut_foam(const BodyLattice& L, const PoreSet& P, const FoamParams& fp,
 /// alpha solve, the order statistics near the target: a few 1e5 values) at a time. Each pass of
 /// the lattice through the kd-tree refills the slabs: a solve takes two to five such passes
 /// where cut_foam takes one, plus the exact cut (tree_passes counts them all).
+/// Collective over `comm` when W walks one rank's share of the slabs (set_share): counts and
+/// histograms are summed and the collected values gathered, so every rank gets the same cut.
 FoamCut cut_foam_slabs(const SlabWalk& W, const PoreSet& P, const FoamParams& fp,
-                       const std::string& key, double tolerance = 0.005);
+                       const std::string& key, double tolerance = 0.005, const Comm& comm = Comm());
 
 /// The edge (in lattice steps) of the site cubes cut_foam queries the kd-tree with.
 int pore_block_edge(const PoreSet& P, const BodyLattice& L);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 namespace sph::geom {
 
@@ -432,6 +433,45 @@ Generation generate_streamed(const Scene& scene, const StreamSink& sink, const S
   // checks keep (symmetry planes, pores), before other bodies cut it.
   std::vector<SlabWalk> walks;
   walks.reserve(nb);
+  const Comm& comm = so.comm;
+  // On several ranks: every body's slabs up to the first body whose checks fail (it fails again
+  // below, on every rank), in one sequence split among the ranks by sites.
+  std::vector<std::optional<SlabWalk>> shared(nb);
+  if (comm.distributed()) {
+    double est = 0;
+    std::uint64_t total_sites = 0;
+    for (std::size_t bi = 0; bi < nb; ++bi) {
+      try {
+        const BodyPlan pl = plan_body(scene, bi, opt, est);
+        if (pl.kind == LatticeKind::glass) break;
+        shared[bi].emplace(
+            scene.bodies[bi].shape,
+            lattice_layout(scene.bodies[bi].shape, pl.R.spacing, pl.kind, pl.rotation), pl.offset,
+            so.slab_sites);
+        total_sites += shared[bi]->sites();
+      } catch (const InputError&) {
+        break;
+      }
+    }
+    const std::uint64_t P = std::uint64_t(comm.size()), me = std::uint64_t(comm.rank());
+    std::uint64_t before = 0;
+    for (auto& W : shared) {
+      if (!W) break;
+      std::size_t s0 = 0, s1 = 0;
+      bool any = false;
+      for (std::size_t k = 0; k < W->slab_sites().size(); ++k) {
+        const std::uint64_t owner =
+            std::min(P - 1, before * P / std::max<std::uint64_t>(total_sites, 1));
+        if (owner == me) {
+          if (!any) s0 = k;
+          any = true;
+          s1 = k + 1;
+        }
+        before += W->slab_sites()[k];
+      }
+      W->set_share(s0, any ? s1 : s0);
+    }
+  }
   std::vector<std::unique_ptr<PoreIndex>> pores(nb);
   std::vector<int> edge(nb, 2);
   std::vector<std::size_t> base_kept(nb, 0);
@@ -447,7 +487,10 @@ Generation generate_streamed(const Scene& scene, const StreamSink& sink, const S
                        "(common/geometry/glass.cpp) and cannot be made in slabs (foamgen " +
                        "--stream); use cubic or hcp, or foamgen without --stream");
     R.lattice = lattice_layout(b.shape, R.spacing, plan.kind, plan.rotation);
-    walks.emplace_back(b.shape, R.lattice, plan.offset, so.slab_sites);
+    if (shared[bi])
+      walks.push_back(std::move(*shared[bi]));
+    else
+      walks.emplace_back(b.shape, R.lattice, plan.offset, so.slab_sites);
     const SlabWalk& W = walks.back();
     R.lattice_sites = W.sites();
     if (R.lattice_sites == 0)
@@ -465,7 +508,7 @@ Generation generate_streamed(const Scene& scene, const StreamSink& sink, const S
         rel = *b.foam->relative_density;
       } else {
         const PoreSet ps = generate_pores(fp, b.shape);
-        rel = cut_foam_slabs(W, ps, fp, fkey).density_count;
+        rel = cut_foam_slabs(W, ps, fp, fkey, 0.005, comm).density_count;
       }
       homogenise(scene, b, fkey, rel, R);
       R.seconds_foam = since(t0);
@@ -475,7 +518,7 @@ Generation generate_streamed(const Scene& scene, const StreamSink& sink, const S
       t0 = Clock::now();
       R.foam = validate_foam(*b.foam, fkey);
       R.pores = generate_pores(*R.foam, b.shape);
-      R.cut = cut_foam_slabs(W, *R.pores, *R.foam, fkey);
+      R.cut = cut_foam_slabs(W, *R.pores, *R.foam, fkey, 0.005, comm);
       base_kept[bi] = R.cut->kept;
       R.seconds_foam = since(t0);
       if (opt.foam_stats) {
@@ -542,7 +585,12 @@ Generation generate_streamed(const Scene& scene, const StreamSink& sink, const S
             k += !removed[s] && (!run.any_symmetry() || modelled(run, slab.pos[s]));
         },
         &inside[t]);
-    base_kept[t] = k;
+    base_kept[t] = std::size_t(comm.sum(std::uint64_t(k)));
+    if (comm.distributed() && !inside[t].empty()) {
+      std::vector<std::uint64_t> v(inside[t].begin(), inside[t].end());
+      comm.allreduce(v.data(), int(v.size()), Comm::Op::sum);
+      inside[t].assign(v.begin(), v.end());
+    }
   }
   auto count_in = [&](std::size_t t, std::size_t o) {
     const auto it = std::find(others[t].begin(), others[t].end(), o);
@@ -603,7 +651,7 @@ Generation generate_streamed(const Scene& scene, const StreamSink& sink, const S
           w += n;
         },
         nullptr);
-    if (w - w_body != R.particles)
+    if (comm.sum(std::uint64_t(w - w_body)) != R.particles)
       throw RuntimeFailure("internal: body '" + R.name + "' gave " + std::to_string(w - w_body) +
                            " particles in slabs, " + std::to_string(R.particles) + " counted");
     const BodyRows out(rows, scene, bi, R);

@@ -6,6 +6,7 @@
 #include "common/core/particles.hpp"
 #include "common/geometry/foam.hpp"
 #include "common/geometry/lattice.hpp"
+#include "common/parallel/comm.hpp"
 #include "common/scene/scene.hpp"
 
 #include <functional>
@@ -56,6 +57,10 @@ struct Generation {
 /// generate_streamed's slabs: about this many index-box positions of a body's lattice at once.
 struct StreamOptions {
   std::uint64_t slab_sites = 1000000;
+  /// On several MPI ranks each walks its share of the slabs (all bodies' slabs in one sequence,
+  /// split by sites, so a rank's particles are one range of the file's rows); the counts, the
+  /// alpha solve and the checks are collective, so every rank gets the same bodies and errors.
+  Comm comm;
 };
 
 /// Where generate_streamed puts the particles: `begin` once, with the file's columns and
@@ -81,7 +86,8 @@ Generation generate(const Scene& scene, const GenerateOptions& opt = {});
 /// The lattice is walked several times (counting, the alpha solve, the cut, the rows). The
 /// bodies' records hold no lattice sites; foam statistics are foam_pore_stats (no lattice
 /// connectivity or walls). InputError (before `begin`) for what needs every site at once:
-/// lattice = "glass".
+/// lattice = "glass". On several ranks (so.comm) `sink.rows` gets only this rank's rows, in
+/// order, their ids not yet the file's (the caller renumbers: write_outputs_streamed).
 Generation generate_streamed(const Scene& scene, const StreamSink& sink,
                              const StreamOptions& so = {}, const GenerateOptions& opt = {});
 

@@ -156,15 +156,31 @@ SlabWalk::SlabWalk(const ShapeSpec& s, const BodyLattice& layout, const Vec3& of
   layout_.pos = {};
   layout_.ijk = {};
   rows_ = std::int64_t(std::max(1.0, std::floor(double(slab_sites) / double(layout_.n[0]))));
-  walk_layers(s, layout_, offset_, 0, layout_.n[2],
-              [&](std::int32_t, std::int32_t, std::int32_t, const Vec3&) { ++sites_; });
+  const std::int64_t rows = std::int64_t(layout_.n[1]) * layout_.n[2];
+  for (std::int64_t q0 = 0; q0 < rows; q0 += rows_) {
+    std::size_t n = 0;
+    walk_rows(s, layout_, offset_, q0, std::min(rows, q0 + rows_),
+              [&](std::int32_t, std::int32_t, std::int32_t, const Vec3&) { ++n; });
+    slab_sites_.push_back(n);
+    sites_ += n;
+  }
+  s1_ = slab_sites_.size();
+}
+
+void SlabWalk::set_share(std::size_t s0, std::size_t s1) {
+  s1_ = std::min(s1, slab_sites_.size());
+  s0_ = std::min(s0, s1_);
 }
 
 void SlabWalk::each(const std::function<void(const BodyLattice&, std::size_t)>& f) const {
   BodyLattice slab = layout_;
   std::size_t first = 0;
+  for (std::size_t b = 0; b < s0_; ++b)
+    first += slab_sites_[b];
   const std::int64_t rows = std::int64_t(layout_.n[1]) * layout_.n[2];
-  for (std::int64_t q0 = 0; q0 < rows; q0 += rows_) {
+  for (std::size_t b = s0_; b < s1_; ++b) {
+    if (slab_sites_[b] == 0) continue;
+    const std::int64_t q0 = std::int64_t(b) * rows_;
     slab.pos.clear();
     slab.ijk.clear();
     walk_rows(shape_, slab, offset_, q0, std::min(rows, q0 + rows_),
@@ -172,7 +188,6 @@ void SlabWalk::each(const std::function<void(const BodyLattice&, std::size_t)>& 
                 slab.pos.push_back(p);
                 slab.ijk.push_back({i, j, k});
               });
-    if (slab.size() == 0) continue;
     f(slab, first);
     first += slab.size();
   }

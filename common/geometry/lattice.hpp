@@ -85,8 +85,12 @@ public:
   const BodyLattice& layout() const { return layout_; }
   const ShapeSpec& shape() const { return shape_; }
   std::int64_t rows_per_slab() const { return rows_; }
-  /// Calls f(slab, first) for each non-empty slab in order: `slab` is the layout with the sites
-  /// of the slab's rows, `first` the lattice index of its first site.
+  /// Sites of each slab, in order (counted by the constructor).
+  const std::vector<std::size_t>& slab_sites() const { return slab_sites_; }
+  /// Restricts each() to slabs [s0, s1) (one MPI rank's share; all slabs by default).
+  void set_share(std::size_t s0, std::size_t s1);
+  /// Calls f(slab, first) for each non-empty slab of the share in order: `slab` is the layout
+  /// with the sites of the slab's rows, `first` the lattice index of its first site.
   void each(const std::function<void(const BodyLattice& slab, std::size_t first)>& f) const;
 
 private:
@@ -95,6 +99,8 @@ private:
   Vec3 offset_{};
   std::int64_t rows_ = 1;
   std::size_t sites_ = 0;
+  std::vector<std::size_t> slab_sites_;
+  std::size_t s0_ = 0, s1_ = 0;
 };
 
 /// Index offsets (di, dj, dk) in [-1, 1]^3 \ {0} of the lattice neighbours within

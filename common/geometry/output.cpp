@@ -1,6 +1,7 @@
 #include "common/geometry/output.hpp"
 #include "common/core/text.hpp"
 
+#include "common/core/columns.hpp"
 #include "common/core/error.hpp"
 #include "common/core/fileutil.hpp"
 #include "common/geometry/section_image.hpp"
@@ -10,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <sstream>
@@ -290,37 +292,83 @@ OutputPaths write_outputs(const Scene& scene, Generation& g, const std::string& 
 OutputPaths write_outputs_streamed(const Scene& scene, Generation& g,
                                    const std::string& particle_file, const std::string& producer,
                                    const StreamOptions& so, const GenerateOptions& opt) {
+  const Comm& comm = so.comm;
+  const bool lead = comm.rank() == 0;
   OutputPaths P = output_paths(particle_file);
   P.vtu.clear();
   P.png.clear();
-  std::vector<std::pair<std::string, std::string>> staged; // (tmp, final)
+  std::vector<std::pair<std::string, std::string>> staged; // (tmp, final), on rank 0
   auto stage = [&](const std::string& final_path) {
     std::string t = temp_name(final_path);
     staged.emplace_back(t, final_path);
     return t;
   };
+  // One process: the rows go to the file slab by slab. Several ranks: each keeps its share
+  // and they write it in turn (write_particles_parts), as sphsolve's ranks do.
   std::unique_ptr<ParticleFileWriter> file;
+  ParticleStore part;
+  std::uint64_t total = 0;
   StreamSink sink;
-  sink.begin = [&](const ParticleStore& layout, std::uint64_t total) {
+  sink.begin = [&](const ParticleStore& layout, std::uint64_t n) {
     std::filesystem::path dir = std::filesystem::path(particle_file).parent_path();
-    if (!dir.empty()) make_dirs(dir.string());
+    if (lead && !dir.empty()) make_dirs(dir.string());
+    comm.barrier();
     ParticleStore meta = layout;
     meta.meta.scene_toml = scene.resolved_toml();
     meta.meta.geometry = geometry_record(scene);
     meta.meta.producer = producer;
-    file = std::make_unique<ParticleFileWriter>(stage(P.particles), meta, total);
+    total = n;
+    if (!comm.distributed()) {
+      file = std::make_unique<ParticleFileWriter>(stage(P.particles), meta, total);
+    } else {
+      part = std::move(meta);
+      part.set_next_id(0);
+    }
   };
-  sink.rows = [&](const ParticleStore& rows) { file->append(rows); };
+  sink.rows = [&](const ParticleStore& rows) {
+    if (file)
+      file->append(rows);
+    else
+      part.append(rows);
+  };
   try {
     g = generate_streamed(scene, sink, so, opt);
     g.store.meta.scene_toml = scene.resolved_toml();
     g.store.meta.geometry = geometry_record(scene);
     g.store.meta.producer = producer;
-    file->commit();
-    write_text_atomic(stage(P.scene), g.store.meta.scene_toml);
-    write_text_atomic(stage(P.report), foam_report_json(scene, g));
-    for (const auto& [t, f] : staged)
-      commit_temp(t, f);
+    if (file) {
+      file->commit();
+    } else {
+      // This rank's rows follow those of the ranks before it; ids are the file's row numbers.
+      std::uint64_t first = 0;
+      const std::uint64_t mine = part.size();
+      std::vector<char> b(sizeof mine);
+      std::memcpy(b.data(), &mine, sizeof mine);
+      const auto all = comm.allgather(b);
+      for (int r = 0; r < comm.rank(); ++r) {
+        std::uint64_t n = 0;
+        std::memcpy(&n, all[std::size_t(r)].data(), sizeof n);
+        first += n;
+      }
+      std::uint64_t* id = part.u64(col::id);
+      for (std::uint64_t i = 0; i < mine; ++i)
+        id[i] = first + i;
+      part.set_next_id(total);
+      // Every rank writes to rank 0's staged name.
+      std::string tmp = lead ? stage(P.particles) : std::string();
+      std::uint64_t len = tmp.size();
+      comm.broadcast(&len, sizeof len);
+      tmp.resize(len);
+      comm.broadcast(tmp.data(), len);
+      write_particles_parts(tmp, part, first, total, comm);
+    }
+    if (lead) {
+      write_text_atomic(stage(P.scene), g.store.meta.scene_toml);
+      write_text_atomic(stage(P.report), foam_report_json(scene, g));
+      for (const auto& [t, f] : staged)
+        commit_temp(t, f);
+    }
+    comm.barrier();
   } catch (...) {
     file.reset();
     std::error_code ec;

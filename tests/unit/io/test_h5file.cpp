@@ -537,8 +537,11 @@ TEST(H5File, WriterInSlabsReadsAsAWholeWrite) {
   const std::string f = dir.file("slabs.h5"), w = dir.file("whole.h5");
   {
     ParticleFileWriter out(f, rows(0, 0), ps.size());
-    for (auto [a, b] : {std::pair<std::uint64_t, std::uint64_t>{0, 1}, {1, 700}, {700, 700},
-                        {700, 1499}, {1499, 1500}})
+    for (auto [a, b] : {std::pair<std::uint64_t, std::uint64_t>{0, 1},
+                        {1, 700},
+                        {700, 700},
+                        {700, 1499},
+                        {1499, 1500}})
       out.append(rows(a, b));
     EXPECT_FALSE(fs::exists(f)); // under its temporary name until commit
     out.commit();
