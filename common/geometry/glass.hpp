@@ -1,9 +1,8 @@
 // A relaxed, glass-like particle arrangement: the sites of a cubic lattice (same count, so the
 // same volume and mass per particle), shaken at random and then moved down the gradient of
-// their number density (a pair push that grows as pairs close) until it is nearly uniform, the
-// particles kept half a spacing inside the body's surface. No row or plane of particles survives,
-// so cracks find no lattice axis to run along (issue 29.4). docs/foam-model.md, "Particles of a
-// body".
+// their number density (a pair push that grows as pairs close) until it is nearly uniform, the particles kept half a spacing
+// inside the body's surface. No row or plane of particles survives, so cracks find no lattice
+// axis to run along (issue 29.4). docs/foam-model.md, "Particles of a body".
 #pragma once
 #include "common/geometry/lattice.hpp"
 
