@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,13 @@ double estimate_sites(const ShapeSpec& s, double dx, LatticeKind k);
 /// is the cubic fill relaxed by relax_glass with `glass_seed`.
 BodyLattice fill_shape(const ShapeSpec& s, double dx, LatticeKind k, const Vec3& offset = {},
                        double rotation = 0, std::uint64_t glass_seed = 1);
+/// The sites of index layers k in [k0, k1) of fill_shape's lattice (same positions, same order),
+/// appended to `L` (a lattice_layout of the shape). No glass relaxation.
+void fill_layers(const ShapeSpec& s, BodyLattice& L, const Vec3& offset, std::int32_t k0,
+                 std::int32_t k1);
+/// The number of sites fill_shape would keep (without storing them; a glass has the cubic's).
+std::size_t count_sites(const ShapeSpec& s, double dx, LatticeKind k, const Vec3& offset = {},
+                        double rotation = 0);
 /// The layout fill_shape uses (frame, pitch, index box, centre index), without sites.
 BodyLattice lattice_layout(const ShapeSpec& s, double dx, LatticeKind k, double rotation = 0);
 /// The offset that puts the sites of a cubic lattice half a spacing off each symmetry plane
@@ -63,6 +71,37 @@ BodyLattice lattice_layout(const ShapeSpec& s, double dx, LatticeKind k, double 
 /// aligned with a plane's normal.
 Vec3 symmetry_offset(const BodyLattice& layout, const std::array<bool, 3>& planes,
                      const Vec3& point, const std::string& key);
+
+/// A body's lattice walked in slabs (foamgen --stream): slab after slab the sites of fill_shape
+/// (no glass), in its order, without holding more than one slab. A slab is a run of whole
+/// lattice rows (the sites of one (j, k), along the first frame axis) of about `slab_sites`
+/// index-box positions, at least one row: the rows of a layer, then the next layer's.
+class SlabWalk {
+public:
+  SlabWalk(const ShapeSpec& s, const BodyLattice& layout, const Vec3& offset,
+           std::uint64_t slab_sites);
+  /// Sites of the whole lattice (counted by the constructor).
+  std::size_t sites() const { return sites_; }
+  const BodyLattice& layout() const { return layout_; }
+  const ShapeSpec& shape() const { return shape_; }
+  std::int64_t rows_per_slab() const { return rows_; }
+  /// Sites of each slab, in order (counted by the constructor).
+  const std::vector<std::size_t>& slab_sites() const { return slab_sites_; }
+  /// Restricts each() to slabs [s0, s1) (one MPI rank's share; all slabs by default).
+  void set_share(std::size_t s0, std::size_t s1);
+  /// Calls f(slab, first) for each non-empty slab of the share in order: `slab` is the layout
+  /// with the sites of the slab's rows, `first` the lattice index of its first site.
+  void each(const std::function<void(const BodyLattice& slab, std::size_t first)>& f) const;
+
+private:
+  ShapeSpec shape_;
+  BodyLattice layout_;
+  Vec3 offset_{};
+  std::int64_t rows_ = 1;
+  std::size_t sites_ = 0;
+  std::vector<std::size_t> slab_sites_;
+  std::size_t s0_ = 0, s1_ = 0;
+};
 
 /// Index offsets (di, dj, dk) in [-1, 1]^3 \ {0} of the lattice neighbours within
 /// 1.01 dx of a site, for each of the four (j, k) parity classes: [2*(k&1) + (j&1)].
