@@ -348,6 +348,34 @@ void create_parts_file(const std::string& file, const ParticleStore& ps, unsigne
   if (!f.close()) fail("cannot close (flush) file");
 }
 
+/// Writes column c's n rows at rows [first, first + n) of its dataset (at its final size
+/// `total`) in group g with the transfer properties xfer; n = 0 takes part with no rows (a
+/// collective MPI-IO write).
+void write_rows(hid_t g, const ParticleStore::Column& c, std::uint64_t first, std::uint64_t n,
+                std::uint64_t total, hid_t xfer) {
+  Hid ds = checked(H5Dopen2(g, c.name.c_str(), H5P_DEFAULT), H5Dclose,
+                   "open dataset /particles/" + c.name);
+  Hid fs = checked(H5Dget_space(ds), H5Sclose, "dataspace of /particles/" + c.name);
+  hsize_t dims = 0;
+  checked(H5Sget_simple_extent_dims(fs, &dims, nullptr), "dimensions of /particles/" + c.name);
+  if (dims != total || first + n > total)
+    throw H5Failure("internal: rows " + std::to_string(first) + "+" + std::to_string(n) +
+                    " do not fit dataset /particles/" + c.name);
+  hsize_t start = first, cnt = std::max<hsize_t>(n, 1);
+  Hid ms = checked(H5Screate_simple(1, &cnt, nullptr), H5Sclose, "create dataspace");
+  if (n > 0) {
+    cnt = n;
+    checked(H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, nullptr, &cnt, nullptr),
+            "select rows of /particles/" + c.name);
+  } else {
+    checked(H5Sselect_none(fs), "select no rows of /particles/" + c.name);
+    checked(H5Sselect_none(ms), "select no rows");
+  }
+  static const std::uint64_t none = 0;
+  checked(H5Dwrite(ds, mem_type(c.type), ms, fs, xfer, n > 0 ? raw(c.data) : &none),
+          "write dataset /particles/" + c.name);
+}
+
 /// Opens a file of create_parts_file for writing and writes `ps`'s rows at rows [first, ...),
 /// continuing each written column's checksum in `hash` (one per written column, in order).
 void write_part_rows(const std::string& file, const ParticleStore& ps, unsigned mask,
@@ -361,26 +389,14 @@ void write_part_rows(const std::string& file, const ParticleStore& ps, unsigned 
     Hid g = checked(H5Gopen2(f, "particles", H5P_DEFAULT), H5Gclose, "open group /particles");
     for (const auto& c : ps.columns()) {
       if (!written(c, mask)) continue;
-      Hid ds = checked(H5Dopen2(g, c.name.c_str(), H5P_DEFAULT), H5Dclose,
-                       "open dataset /particles/" + c.name);
-      Hid fs = checked(H5Dget_space(ds), H5Sclose, "dataspace of /particles/" + c.name);
-      hsize_t dims = 0;
-      checked(H5Sget_simple_extent_dims(fs, &dims, nullptr), "dimensions of /particles/" + c.name);
-      if (dims != total || first + n > total)
-        throw H5Failure("internal: rows " + std::to_string(first) + "+" + std::to_string(n) +
-                        " do not fit dataset /particles/" + c.name);
-      hsize_t start = first, cnt = n;
-      checked(H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, nullptr, &cnt, nullptr),
-              "select rows of /particles/" + c.name);
-      Hid ms = checked(H5Screate_simple(1, &cnt, nullptr), H5Sclose, "create dataspace");
-      checked(H5Dwrite(ds, mem_type(c.type), ms, fs, H5P_DEFAULT, raw(c.data)),
-              "write dataset /particles/" + c.name);
+      write_rows(g, c, first, n, total, H5P_DEFAULT);
       hash[k] = fnv1a64(raw(c.data), n * type_size(c.type), hash[k]);
       ++k;
     }
   }
   if (!f.close()) fail("cannot close (flush) file");
 }
+
 #if defined(SPH_PARALLEL_HDF5)
 /// Collective over `comm`: every rank writes `ps`'s rows at rows [first, ...) of a file of
 /// create_parts_file at the same time, through MPI-IO (the file opened and closed by all ranks
@@ -390,7 +406,6 @@ void write_part_rows(const std::string& file, const ParticleStore& ps, unsigned 
 /// selects none. Every rank's store has the same written columns, in order.
 void write_rows_mpio(const std::string& file, const ParticleStore& ps, unsigned mask,
                      std::uint64_t first, std::uint64_t total, const Comm& comm) {
-  const std::uint64_t n = ps.size();
   MPI_Comm mc;
   const std::intptr_t h = comm.native_handle();
   static_assert(sizeof mc <= sizeof h);
@@ -402,30 +417,8 @@ void write_rows_mpio(const std::string& file, const ParticleStore& ps, unsigned 
     Hid xfer = checked(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "create transfer property list");
     checked(H5Pset_dxpl_mpio(xfer, H5FD_MPIO_INDEPENDENT), "set independent transfers");
     Hid g = checked(H5Gopen2(f, "particles", H5P_DEFAULT), H5Gclose, "open group /particles");
-    for (const auto& c : ps.columns()) {
-      if (!written(c, mask)) continue;
-      Hid ds = checked(H5Dopen2(g, c.name.c_str(), H5P_DEFAULT), H5Dclose,
-                       "open dataset /particles/" + c.name);
-      Hid fs = checked(H5Dget_space(ds), H5Sclose, "dataspace of /particles/" + c.name);
-      hsize_t dims = 0;
-      checked(H5Sget_simple_extent_dims(fs, &dims, nullptr), "dimensions of /particles/" + c.name);
-      if (dims != total || first + n > total)
-        throw H5Failure("internal: rows " + std::to_string(first) + "+" + std::to_string(n) +
-                        " do not fit dataset /particles/" + c.name);
-      hsize_t start = first, cnt = std::max<hsize_t>(n, 1);
-      Hid ms = checked(H5Screate_simple(1, &cnt, nullptr), H5Sclose, "create dataspace");
-      if (n > 0) {
-        cnt = n;
-        checked(H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, nullptr, &cnt, nullptr),
-                "select rows of /particles/" + c.name);
-      } else {
-        checked(H5Sselect_none(fs), "select no rows of /particles/" + c.name);
-        checked(H5Sselect_none(ms), "select no rows");
-      }
-      static const std::uint64_t none = 0;
-      checked(H5Dwrite(ds, mem_type(c.type), ms, fs, xfer, n > 0 ? raw(c.data) : &none),
-              "write dataset /particles/" + c.name);
-    }
+    for (const auto& c : ps.columns())
+      if (written(c, mask)) write_rows(g, c, first, ps.size(), total, xfer);
   }
   if (!f.close()) fail("cannot close (flush) file");
 }

@@ -22,7 +22,7 @@ SH
 printf '#!/usr/bin/env bash\necho 0\n' > "$T/shim/id"
 chmod +x "$T/shim"/*
 export SHIM_DIR=$T PATH=$T/shim:$PATH
-base=(cmake g++ make pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev libhdf5-dev
+base=(cmake g++ make pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev libhdf5-dev libhdf5-openmpi-dev
       hdf5-tools libeigen3-dev libcli11-dev libtomlplusplus-dev libgtest-dev libbenchmark-dev time
       libopenmpi-dev openmpi-bin)
 
