@@ -4,6 +4,7 @@
 // and pair/ (the pair loops), lists.cpp (neighbour lists), checkpoint.cpp (restart), stages.cpp
 // (dormant and retired bodies), diagnostics.cpp, distributed.cpp (MPI), symmetry.cpp.
 #include "common/physics/solver.hpp"
+#include "common/physics/solver_columns.hpp"
 #include "common/physics/solver_ptrs.hpp"
 
 #include "common/core/columns.hpp"
@@ -12,27 +13,11 @@
 #include <algorithm>
 #include <cstring>
 #include <sstream>
+#include <tuple>
 #include <unistd.h>
 
 namespace sph {
 
-namespace {
-
-/// Which effects need a solver column.
-enum class Need {
-  always,
-  strength,
-  strength_friction,
-  failure,
-  variable_h,
-  xsph,
-  friction,
-  balsara,
-  artificial_stress,
-  porous
-};
-
-/// A body of the scene is homogenised (foam.model = "p-alpha").
 bool any_porous(const Scene& sc) {
   for (const BodySpec& b : sc.bodies)
     if (b.foam && b.foam->model != "resolved") return true;
@@ -65,95 +50,167 @@ bool needed(Need n, const Scene& sc) {
   return false;
 }
 
-/// How a column that the particle file lacks starts: zeros, a copy of h, or ones.
-enum class Init { zero, copy_h, one };
-
-/// One column the solver adds to the particle store: its name, type, flags (written,
-/// checkpointed), unit, the effect that needs it, how it starts when the file lacks it, and the
-/// hot loops' pointer it binds to (a scalar member, or component k of a 6-component tensor).
-struct SolverColumn {
-  const char* name;
-  ColumnType type;
-  unsigned flags;
-  const char* unit;
-  Need need;
-  double* Solver::Ptrs::*f64 = nullptr;
-  double* (Solver::Ptrs::*f64x6)[6] = nullptr;
-  int k = 0;
-  std::uint8_t* Solver::Ptrs::*u8 = nullptr;
-  Init init = Init::zero;
-};
+namespace {
 
 using P = Solver::Ptrs;
 constexpr ColumnType F = ColumnType::f64, U8 = ColumnType::u8;
 
-/// The solver's columns beyond the particle file's, in the order they are added. Columns that
-/// start from the file's state (h0, fbal) are added only when the file lacks them.
+/// A scalar f64 column bound to `f`.
+SolverColumn scalar(const char* name, unsigned flags, const char* unit, Need need,
+                    double* P::*f = nullptr, unsigned travel = 0) {
+  SolverColumn c{name, F, flags, unit, need};
+  c.f64 = f;
+  c.travel = travel;
+  return c;
+}
+
+/// A u8 column bound to `f`.
+SolverColumn flag(const char* name, unsigned flags, Need need, std::uint8_t* P::*f,
+                  unsigned travel = 0) {
+  SolverColumn c{name, U8, flags, "1", need};
+  c.u8 = f;
+  c.travel = travel;
+  return c;
+}
+
+/// A column the particle file holds (checked by check_input).
+SolverColumn file(const char* name, ColumnType type, const char* unit, unsigned travel = 0) {
+  SolverColumn c{name, type, kPersist, unit, Need::always, Init::file};
+  c.travel = travel;
+  return c;
+}
+
+} // namespace
+
+/// Every column the solver reads or adds: the particle file's, then the solver's own in the
+/// order they are added. Columns that start from the file's state (spacing, x0, h0, fbal) are
+/// added only when the file lacks them.
 const std::vector<SolverColumn>& solver_columns() {
   static const std::vector<SolverColumn> t = [] {
     std::vector<SolverColumn> c;
-    auto six = [&](const char* const(&names)[6], unsigned flags, const char* unit, Need need,
-                   double*(P::*arr)[6]) {
-      for (int k = 0; k < 6; ++k)
-        c.push_back({names[k], F, flags, unit, need, nullptr, arr, k});
+    // Three components of a vector (kind position or vector) along x, y, z.
+    auto three = [&](const char* const(&names)[3], ColumnType type, unsigned flags,
+                     const char* unit, Need need, Mirror kind, double* P::*const(&f)[3],
+                     unsigned travel, Init init = Init::zero, const char* const* from = nullptr) {
+      for (int a = 0; a < 3; ++a) {
+        SolverColumn r{names[a], type, flags, unit, need, init, from ? from[a] : nullptr};
+        r.f64 = f[a];
+        r.mirror = kind;
+        r.axis = a;
+        r.travel = travel;
+        c.push_back(r);
+      }
     };
+    auto six = [&](const char* const(&names)[6], unsigned flags, const char* unit, Need need,
+                   double*(P::*arr)[6], unsigned travel = 0) {
+      for (int k = 0; k < 6; ++k) {
+        SolverColumn r{names[k], F, flags, unit, need};
+        r.f64x6 = arr;
+        r.mirror = Mirror::tensor;
+        r.axis = k;
+        r.travel = travel;
+        c.push_back(r);
+      }
+    };
+    static const char* const X[3] = {col::x, col::y, col::z};
+    static const char* const V[3] = {col::vx, col::vy, col::vz};
+    static const char* const X0[3] = {col::x0, col::y0, col::z0};
+    static const char* const Xr[3] = {col::xr, col::yr, col::zr};
+    static const char* const A[3] = {"ax", "ay", "az"};
+    static const char* const Xs[3] = {"xsx", "xsy", "xsz"};
+    static const char* const Af[3] = {"afx", "afy", "afz"};
     static const char* const S[6] = {col::sxx, col::syy, col::szz, col::sxy, col::sxz, col::syz};
     static const char* const dS[6] = {"dsxx", "dsyy", "dszz", "dsxy", "dsxz", "dsyz"};
     static const char* const Sp[6] = {"spxx", "spyy", "spzz", "spxy", "spxz", "spyz"};
     static const char* const R[6] = {"arxx", "aryy", "arzz", "arxy", "arxz", "aryz"};
-    six(S, kPersist, "Pa", Need::strength, &P::S);
-    c.push_back({col::eps_p, F, kPersist, "1", Need::strength, &P::eps_p});
+    constexpr double* P::*none[3] = {nullptr, nullptr, nullptr};
+    constexpr unsigned kBuild = kAtBuild;
+
+    // The particle file's: identity, motion, what a ghost or image needs from its build on.
+    SolverColumn id = file(col::id, ColumnType::u64, "1", kBuild);
+    id.u64 = &P::id;
+    id.mirror = Mirror::id;
+    c.push_back(id);
+    three(X, F, kPersist, "m", Need::always, Mirror::position, {&P::x, &P::y, &P::z},
+          kBuild | kRound1 | kOnCrossing, Init::file);
+    three(V, F, kPersist, "m/s", Need::always, Mirror::vector, {&P::vx, &P::vy, &P::vz},
+          kRound1 | kOnCrossing, Init::file);
+    for (auto [name, unit, f, travel] :
+         {std::tuple{col::mass, "kg", &P::m, kBuild}, std::tuple{col::rho, "kg/m^3", &P::rho, 0u},
+          std::tuple{col::h, "m", &P::h, 0u}}) {
+      SolverColumn r = file(name, F, unit, travel);
+      r.f64 = f;
+      c.push_back(r);
+    }
+    for (auto [name, f] : {std::pair{col::body, &P::body}, std::pair{col::material, &P::mat}}) {
+      SolverColumn r = file(name, ColumnType::i32, "1", kBuild);
+      r.i32 = f;
+      c.push_back(r);
+    }
+    // The solver's, from here on in the order setup_columns adds them.
+    c.push_back(scalar(col::e, kPersist, "J/kg", Need::always, &P::e));
+    // p for pressure-only pairs (pair/contact.hpp), beside the packed rows.
+    c.push_back(scalar(col::p, kPersist, "Pa", Need::always, &P::p, kRound2));
+    c.push_back(scalar(col::cs, kPersist, "m/s", Need::always, &P::cs));
+    c.push_back(scalar(col::temperature, kPersist, "K", Need::always, &P::T));
+    { // a file without it: the spacing of the scene's body (contact reads it at ghosts)
+      SolverColumn r = scalar(col::spacing, kPersist, "m", Need::always, &P::sp, kBuild);
+      r.init = Init::body_spacing;
+      c.push_back(r);
+    }
+    three(X0, F, kPersist, "m", Need::always, Mirror::position, none, 0, Init::copy, X);
+    six(S, kPersist, "Pa", Need::strength, &P::S, kOnCrossing);
+    c.push_back(scalar(col::eps_p, kPersist, "1", Need::strength, &P::eps_p));
     six(dS, kCheckpoint, "Pa/s", Need::strength, &P::dS);
     six(Sp, kScratch, "Pa", Need::strength_friction, &P::Sp);
-    c.push_back({"edot", F, kCheckpoint, "1/s", Need::strength, &P::edot});
-    c.push_back({"cl", F, kCheckpoint, "m/s", Need::strength, &P::cl});
+    c.push_back(scalar("edot", kCheckpoint, "1/s", Need::strength, &P::edot));
+    c.push_back(scalar("cl", kCheckpoint, "m/s", Need::strength, &P::cl));
     // Set by prepare before the force loop reads it.
-    c.push_back({"rf", F, kScratch, "1", Need::strength, &P::rf});
-    c.push_back({col::damage, F, kPersist, "1", Need::failure, &P::dmg});
-    c.push_back({col::failed, U8, kPersist, "1", Need::failure, nullptr, nullptr, 0, &P::failed});
-    c.push_back({"ax", F, kCheckpoint, "m/s^2", Need::always, &P::ax});
-    c.push_back({"ay", F, kCheckpoint, "m/s^2", Need::always, &P::ay});
-    c.push_back({"az", F, kCheckpoint, "m/s^2", Need::always, &P::az});
-    c.push_back({"drho", F, kCheckpoint, "kg/m^3/s", Need::always, &P::drho});
-    c.push_back({"Q", F, kCheckpoint, "W/kg", Need::always, &P::Q});
-    c.push_back({"Cc", F, kCheckpoint, "W/kg/s", Need::always, &P::Cc});
-    c.push_back({"erate", F, kCheckpoint, "W/kg", Need::always, &P::erate});
-    c.push_back({col::xr, F, kCheckpoint, "m", Need::always, &P::xr});
-    c.push_back({col::yr, F, kCheckpoint, "m", Need::always, &P::yr});
-    c.push_back({col::zr, F, kCheckpoint, "m", Need::always, &P::zr});
+    c.push_back(scalar("rf", kScratch, "1", Need::strength, &P::rf));
+    c.push_back(scalar(col::damage, kPersist, "1", Need::failure, &P::dmg));
+    c.push_back(flag(col::failed, kPersist, Need::failure, &P::failed));
+    three(A, F, kCheckpoint, "m/s^2", Need::always, Mirror::vector, {&P::ax, &P::ay, &P::az}, 0);
+    c.push_back(scalar("drho", kCheckpoint, "kg/m^3/s", Need::always, &P::drho));
+    c.push_back(scalar("Q", kCheckpoint, "W/kg", Need::always, &P::Q));
+    c.push_back(scalar("Cc", kCheckpoint, "W/kg/s", Need::always, &P::Cc));
+    c.push_back(scalar("erate", kCheckpoint, "W/kg", Need::always, &P::erate));
+    // The positions of the last list build, which the lists, regions, ghosts and images use.
+    three(Xr, F, kCheckpoint, "m", Need::always, Mirror::position, {&P::xr, &P::yr, &P::zr},
+          kBuild);
     // max_j of c_j - beta_s min(0, v_ij . x_ij/r_ij)
-    c.push_back({col::vsig, F, kCheckpoint, "m/s", Need::always, &P::vsig});
-    c.push_back({col::rl, F, kCheckpoint, "m", Need::always, &P::rl}); // list radius at the build
-    c.push_back(
-        {"disturbed", U8, kCheckpoint, "1", Need::always, nullptr, nullptr, 0, &P::disturbed});
-    c.push_back({"active", U8, kScratch, "1", Need::always, nullptr, nullptr, 0, &P::active});
+    c.push_back(scalar(col::vsig, kCheckpoint, "m/s", Need::always, &P::vsig));
+    // The list radius at the build.
+    c.push_back(scalar(col::rl, kCheckpoint, "m", Need::always, &P::rl, kBuild));
+    // What the activity test reads of a neighbour.
+    c.push_back(flag("disturbed", kCheckpoint, Need::always, &P::disturbed, kRound1));
+    c.push_back(flag("active", kScratch, Need::always, &P::active));
     // No neighbour within the kernel support.
-    c.push_back({"lone", U8, kCheckpoint, "1", Need::always, nullptr, nullptr, 0, &P::lone});
-    c.push_back({"B", F, kScratch, "W/kg", Need::always, &P::B});
-    c.push_back({"Dd", F, kScratch, "W/kg/s", Need::always, &P::Dd});
-    c.push_back({"dh", F, kCheckpoint, "m/s", Need::variable_h, &P::dh});
-    c.push_back(
-        {"h0", F, kCheckpoint, "m", Need::variable_h, &P::h0, nullptr, 0, nullptr, Init::copy_h});
-    c.push_back({"xsx", F, kCheckpoint, "m/s", Need::xsph, &P::xsx});
-    c.push_back({"xsy", F, kCheckpoint, "m/s", Need::xsph, &P::xsy});
-    c.push_back({"xsz", F, kCheckpoint, "m/s", Need::xsph, &P::xsz});
+    c.push_back(flag("lone", kCheckpoint, Need::always, &P::lone));
+    c.push_back(scalar("B", kScratch, "W/kg", Need::always, &P::B));
+    c.push_back(scalar("Dd", kScratch, "W/kg/s", Need::always, &P::Dd));
+    c.push_back(scalar("dh", kCheckpoint, "m/s", Need::variable_h, &P::dh));
+    {
+      SolverColumn r = scalar("h0", kCheckpoint, "m", Need::variable_h, &P::h0);
+      r.init = Init::copy, r.from = col::h;
+      c.push_back(r);
+    }
+    three(Xs, F, kCheckpoint, "m/s", Need::xsph, Mirror::vector, {&P::xsx, &P::xsy, &P::xsz}, 0);
     // The wall friction's part of a (symmetry.cpp).
-    c.push_back({"afx", F, kCheckpoint, "m/s^2", Need::friction, &P::afx});
-    c.push_back({"afy", F, kCheckpoint, "m/s^2", Need::friction, &P::afy});
-    c.push_back({"afz", F, kCheckpoint, "m/s^2", Need::friction, &P::afz});
-    // Full viscosity until the first pass.
-    c.push_back(
-        {"fbal", F, kCheckpoint, "1", Need::balsara, &P::fbal, nullptr, 0, nullptr, Init::one});
+    three(Af, F, kCheckpoint, "m/s^2", Need::friction, Mirror::vector, {&P::afx, &P::afy, &P::afz},
+          0);
+    { // full viscosity until the first pass
+      SolverColumn r = scalar("fbal", kCheckpoint, "1", Need::balsara, &P::fbal);
+      r.init = Init::one;
+      c.push_back(r);
+    }
     six(R, kScratch, "m^2/s^2", Need::artificial_stress, &P::R);
-    c.push_back({"wdp", F, kScratch, "1/m^3", Need::artificial_stress, &P::wdp});
+    c.push_back(scalar("wdp", kScratch, "1/m^3", Need::artificial_stress, &P::wdp));
     // Written by foamgen (Solver::resolve_porosity refuses a file without it).
-    c.push_back({col::alpha, F, kPersist, "1", Need::porous, &P::alpha});
+    c.push_back(scalar(col::alpha, kPersist, "1", Need::porous, &P::alpha));
     return c;
   }();
   return t;
 }
-
-} // namespace
 
 MaterialParams make_material_params(const Material& m, const PhysicsSpec& ph) {
   Material mm = m;
@@ -208,14 +265,10 @@ Solver::Solver(const Scene& scene, ParticleStore particles, Comm comm)
 
 // The particle file's required columns and a particle at all.
 void Solver::check_input() {
-  const char* need[] = {col::x,  col::y,    col::z,   col::vx, col::vy,
-                        col::vz, col::mass, col::rho, col::h};
-  for (const char* c : need)
-    if (!ps_.has(c) || ps_.column(c).type != ColumnType::f64)
-      throw InputError(std::string("particle file lacks the f64 column '") + c + "'");
-  for (const char* c : {col::body, col::material})
-    if (!ps_.has(c) || ps_.column(c).type != ColumnType::i32)
-      throw InputError(std::string("particle file lacks the i32 column '") + c + "'");
+  for (const SolverColumn& c : solver_columns())
+    if (c.init == Init::file && (!ps_.has(c.name) || ps_.column(c.name).type != c.type))
+      throw InputError(std::string("particle file lacks the ") + type_name(c.type) + " column '" +
+                       c.name + "'");
   n_global_ = comm_.sum(std::uint64_t(ps_.size()));
   if (n_global_ == 0) throw InputError("particle file holds no particles");
 }
@@ -355,48 +408,34 @@ void Solver::start_fresh() {
 }
 
 void Solver::setup_columns() {
-  auto f64 = [&](const char* name, unsigned flags, const char* unit) {
-    ps_.add(name, ColumnType::f64, flags, unit);
-  };
-  if (!ps_.has(col::e)) f64(col::e, kPersist, "J/kg");
-  f64(col::e, kPersist, "J/kg");
-  f64(col::p, kPersist, "Pa");
-  f64(col::cs, kPersist, "m/s");
-  f64(col::temperature, kPersist, "K");
-  if (!ps_.has(col::spacing)) { // a file without it: the spacing of the scene's body
-    std::vector<double> body_spacing;
-    for (const auto& name : ps_.meta.body_names) {
-      const int b = scene_.body_index(name);
-      if (b < 0)
-        throw InputError("particle file lacks the column 'spacing' and its body '" + name +
-                         "' is not in the scene to take it from");
-      body_spacing.push_back(scene_.bodies[std::size_t(b)].spacing);
-    }
-    f64(col::spacing, kPersist, "m");
-    double* sp = ps_.f64(col::spacing);
-    const std::int32_t* body = ps_.i32(col::body);
-    for (std::uint64_t i = 0; i < ps_.size(); ++i)
-      sp[i] = body_spacing[std::size_t(body[i])];
+  std::vector<double> body_spacing; // Init::body_spacing: each body's spacing in the scene
+  for (const auto& name : ps_.meta.body_names) {
+    const int b = scene_.body_index(name);
+    body_spacing.push_back(b < 0 ? -1.0 : scene_.bodies[std::size_t(b)].spacing);
   }
-  for (const char* c : {col::x0, col::y0, col::z0})
-    if (!ps_.has(c)) {
-      f64(c, kPersist, "m");
-      const char* src = c == col::x0 ? col::x : (c == col::y0 ? col::y : col::z);
-      std::memcpy(ps_.f64(c), ps_.f64(src), ps_.size() * sizeof(double));
-    }
   for (const SolverColumn& c : solver_columns()) {
-    if (!needed(c.need, scene_)) continue;
-    if (c.init != Init::zero) { // starts from the file's state: added only when it lacks it
-      if (ps_.has(c.name)) continue;
+    if (c.init == Init::file || !needed(c.need, scene_)) continue;
+    if (c.init == Init::zero) { // zeros, or the file's values
       ps_.add(c.name, c.type, c.flags, c.unit);
-      double* v = ps_.f64(c.name);
-      if (c.init == Init::copy_h)
-        std::memcpy(v, ps_.f64(col::h), ps_.size() * sizeof(double));
-      else
-        std::fill(v, v + ps_.size(), 1.0);
       continue;
     }
+    if (ps_.has(c.name)) continue; // starts from the file's state: added only when it lacks it
     ps_.add(c.name, c.type, c.flags, c.unit);
+    double* v = ps_.f64(c.name);
+    if (c.init == Init::copy) {
+      std::memcpy(v, ps_.f64(c.from), ps_.size() * sizeof(double));
+    } else if (c.init == Init::one) {
+      std::fill(v, v + ps_.size(), 1.0);
+    } else { // Init::body_spacing
+      const std::int32_t* body = ps_.i32(col::body);
+      for (std::size_t b = 0; b < body_spacing.size(); ++b)
+        if (body_spacing[b] < 0)
+          throw InputError(std::string("particle file lacks the column '") + c.name +
+                           "' and its body '" + ps_.meta.body_names[b] +
+                           "' is not in the scene to take it from");
+      for (std::uint64_t i = 0; i < ps_.size(); ++i)
+        v[i] = body_spacing[std::size_t(body[i])];
+    }
   }
 }
 
@@ -404,18 +443,13 @@ void Solver::bind() {
   Ptrs& P = *p_;
   P.n = n_own_;
   P.nt = ps_.size();
-  P.id = ps_.u64(col::id);
-  P.x = ps_.f64(col::x), P.y = ps_.f64(col::y), P.z = ps_.f64(col::z);
-  P.vx = ps_.f64(col::vx), P.vy = ps_.f64(col::vy), P.vz = ps_.f64(col::vz);
-  P.m = ps_.f64(col::mass), P.rho = ps_.f64(col::rho), P.e = ps_.f64(col::e);
-  P.h = ps_.f64(col::h), P.p = ps_.f64(col::p), P.cs = ps_.f64(col::cs);
-  P.T = ps_.f64(col::temperature), P.sp = ps_.f64(col::spacing);
-  P.body = ps_.i32(col::body), P.mat = ps_.i32(col::material);
   for (const SolverColumn& c : solver_columns()) {
     if (!needed(c.need, scene_)) continue;
     if (c.f64) P.*c.f64 = ps_.f64(c.name);
-    if (c.f64x6) (P.*c.f64x6)[c.k] = ps_.f64(c.name);
+    if (c.f64x6) (P.*c.f64x6)[c.axis] = ps_.f64(c.name);
     if (c.u8) P.*c.u8 = ps_.u8(c.name);
+    if (c.i32) P.*c.i32 = ps_.i32(c.name);
+    if (c.u64) P.*c.u64 = ps_.u64(c.name);
   }
 }
 
