@@ -19,6 +19,7 @@
 #include "common/core/columns.hpp"
 #include "common/core/error.hpp"
 #include "common/physics/solver.hpp"
+#include "common/physics/solver_columns.hpp"
 #include "common/physics/solver_ptrs.hpp"
 
 #include <algorithm>
@@ -326,12 +327,13 @@ void Solver::make_ghosts(double cutoff) {
           box_dist2(regions_[r].lo, regions_[r].hi, box_, P.xr[i], P.yr[i], P.zr[i]) < c2)
         ghost_send_[r].push_back(std::uint32_t(i));
   }
-  // What a ghost needs before the step's refreshes (refresh_ghosts) bring the rest: identity,
-  // mass, body, material, spacing (contact) and the positions the lists are built from.
+  // What a ghost needs before the step's refreshes (refresh_ghosts) bring the rest: the columns
+  // that travel at the build (solver_columns(): identity, mass, body, material, spacing for
+  // contact, and the positions the lists are built from).
   std::vector<std::size_t> cols;
-  for (const char* name : {col::id, col::body, col::material, col::mass, col::spacing, col::x,
-                           col::y, col::z, col::xr, col::yr, col::zr, col::rl})
-    cols.push_back(std::size_t(&ps_.column(name) - ps_.columns().data()));
+  for (const SolverColumn& c : solver_columns())
+    if ((c.travel & kAtBuild) && needed(c.need, scene_))
+      cols.push_back(std::size_t(&ps_.column(c.name) - ps_.columns().data()));
   std::vector<std::vector<char>> send(np);
   for (int r = 0; r < np; ++r)
     if (!ghost_send_[r].empty())
@@ -359,22 +361,22 @@ void Solver::refresh_ghosts(int round) {
     std::size_t size;
   };
   std::vector<Field> f;
-  auto d = [&](double* p) {
-    if (p) f.push_back({reinterpret_cast<char*>(p), sizeof(double)});
-  };
-  // Whole packed rows (solver_ptrs.hpp) as one field each.
+  // The columns of this round (solver_columns(), bound by bind()).
+  const unsigned bit = 1u << round;
+  for (const SolverColumn& c : solver_columns()) {
+    if (!(c.travel & bit) || !needed(c.need, scene_)) continue;
+    void* base = bound_column(P, c);
+    if (base) f.push_back({static_cast<char*>(base), type_size(c.type)});
+  }
+  // Whole packed rows (solver_ptrs.hpp) as one field each: the pair loops' rows (prepare) in
+  // round 2, the packed accelerations, new and previous, for the compatible energy sums in 3.
   auto rows = [&](auto& v) {
     if (!v.empty()) f.push_back({reinterpret_cast<char*>(v.data()), sizeof(v[0])});
   };
-  if (round == 1) { // what the activity test reads of a neighbour's state
-    for (double* p : {P.x, P.y, P.z, P.vx, P.vy, P.vz})
-      d(p);
-    f.push_back({reinterpret_cast<char*>(P.disturbed), 1});
-  } else if (round == 2) { // the pair loops' packed rows (prepare), and p for pressure pairs
+  if (round == 2) {
     rows(pk_);
     if (P.qs) rows(pks_);
-    d(P.p);
-  } else { // the packed accelerations, new and previous, for the compatible energy sums
+  } else if (round == 3) {
     rows(pka_);
   }
   std::size_t row = 0;
