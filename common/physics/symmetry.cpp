@@ -14,6 +14,7 @@
 #include "common/core/columns.hpp"
 #include "common/core/error.hpp"
 #include "common/physics/solver.hpp"
+#include "common/physics/solver_columns.hpp"
 #include "common/physics/solver_ptrs.hpp"
 #include "common/physics/strength.hpp"
 
@@ -26,6 +27,127 @@ namespace sph {
 namespace {
 // Tensor components in the order xx, yy, zz, xy, xz, yz: the axes each one mixes.
 constexpr int kTa[6] = {0, 1, 2, 0, 0, 1}, kTb[6] = {0, 1, 2, 1, 2, 2};
+
+/// Value v of kind `kind` along `axis` (solver_columns.hpp, Mirror) reflected across the planes
+/// of mask m; p2 = 2 p, p the plane normal to `axis` (kind position).
+inline double reflect_value(double v, Mirror kind, int axis, int m, double p2) {
+  switch (kind) {
+  case Mirror::position:
+    return m >> axis & 1 ? p2 - v : v;
+  case Mirror::vector:
+    return m >> axis & 1 ? -v : v;
+  case Mirror::tensor:
+    return ((m >> kTa[axis]) ^ (m >> kTb[axis])) & 1 ? -v : v;
+  case Mirror::scalar:
+  case Mirror::id:
+    break;
+  }
+  return v;
+}
+
+/// The images n0 + g (g < k) of the sources src[g] reflected across the planes of mask[g].
+struct Images {
+  std::uint64_t n0, k;
+  const std::uint32_t* src;
+  const std::uint8_t* mask;
+};
+
+template <class T> void copy_images(T* f, const Images& im) {
+#pragma omp parallel for schedule(static)
+  for (std::uint64_t g = 0; g < im.k; ++g)
+    f[im.n0 + g] = f[im.src[g]];
+}
+
+/// An f64 column of kind K along `axis` at the images (p2 = 2 p, p the plane normal to `axis`):
+/// the kind is a template argument, so the loop does the kind's work alone.
+template <Mirror K> void reflect_images(double* f, int axis, double p2, const Images& im) {
+#pragma omp parallel for schedule(static)
+  for (std::uint64_t g = 0; g < im.k; ++g)
+    f[im.n0 + g] = reflect_value(f[im.src[g]], K, axis, im.mask[g], p2);
+}
+
+void reflect_images(double* f, Mirror kind, int axis, double p2, const Images& im) {
+  switch (kind) {
+  case Mirror::position:
+    return reflect_images<Mirror::position>(f, axis, p2, im);
+  case Mirror::vector:
+    return reflect_images<Mirror::vector>(f, axis, p2, im);
+  case Mirror::tensor:
+    return reflect_images<Mirror::tensor>(f, axis, p2, im);
+  case Mirror::scalar:
+  case Mirror::id:
+    return copy_images(f, im);
+  }
+}
+
+/// The columns of solver_columns() that travel with `bit` (Travel), from their sources to the
+/// images, each reflected as its row of the table says.
+void mirror_columns(const Solver::Ptrs& P, const Scene& sc, unsigned bit, const Images& im) {
+  for (const SolverColumn& c : solver_columns()) {
+    if (!(c.travel & bit) || !needed(c.need, sc)) continue;
+    void* base = bound_column(P, c);
+    if (!base) continue;
+    switch (c.type) {
+    case ColumnType::f64:
+      reflect_images(static_cast<double*>(base), c.mirror, c.axis,
+                     2.0 * sc.run.symmetry_point[c.axis], im);
+      break;
+    case ColumnType::u8:
+      copy_images(static_cast<std::uint8_t*>(base), im);
+      break;
+    case ColumnType::i32:
+      copy_images(static_cast<std::int32_t*>(base), im);
+      break;
+    case ColumnType::u64: {
+      std::uint64_t* id = static_cast<std::uint64_t*>(base);
+      if (c.mirror != Mirror::id) {
+        copy_images(id, im);
+        break;
+      }
+      // unique, and fixed by the source: a stable order
+      for (std::uint64_t g = 0; g < im.k; ++g)
+        id[im.n0 + g] = id[im.src[g]] | std::uint64_t(im.mask[g]) << 61;
+      break;
+    }
+    }
+  }
+}
+
+/// A symmetric tensor (xx, yy, zz, xy, xz, yz) reflected along the mask's axes: the diagonal
+/// is unchanged, a shear component changes sign when one of its two axes is reflected.
+void reflect_tensor(double* t, int m) {
+  for (int c = 3; c < 6; ++c)
+    if (((m >> kTa[c]) ^ (m >> kTb[c])) & 1) t[c] = -t[c];
+}
+
+// The packed rows (solver_ptrs.hpp) reflected member by member: Solver::prepare and the force
+// loop write them as whole rows, so an image's row is its source's, copied and reflected in one
+// go (p2[a] = 2 p_a).
+void reflect_row(PairIn& r, int m, const double* p2) {
+  double* pos[3] = {&r.x, &r.y, &r.z};
+  double* vel[3] = {&r.vx, &r.vy, &r.vz};
+  for (int a = 0; a < 3; ++a)
+    if (m >> a & 1) *pos[a] = p2[a] - *pos[a], *vel[a] = -*vel[a];
+  reflect_tensor(r.s, m);
+}
+void reflect_row(AsIn& r, int m, const double*) {
+  reflect_tensor(r.R, m);
+}
+void reflect_row(AccIn& r, int m, const double*) {
+  double* acc[3] = {&r.ax, &r.ay, &r.az};
+  double* acco[3] = {&r.aox, &r.aoy, &r.aoz};
+  for (int a = 0; a < 3; ++a)
+    if (m >> a & 1) *acc[a] = -*acc[a], *acco[a] = -*acco[a];
+}
+
+template <class Row> void mirror_rows(Row* q, const double* p2, const Images& im) {
+#pragma omp parallel for schedule(static)
+  for (std::uint64_t g = 0; g < im.k; ++g) {
+    Row r = q[im.src[g]];
+    reflect_row(r, im.mask[g], p2);
+    q[im.n0 + g] = r;
+  }
+}
 } // namespace
 
 // Particles must start on the model's side, at least a quarter spacing off each plane (a
@@ -58,19 +180,25 @@ void Solver::reflect_crossed() {
   const int sm = scene_.run.symmetry_mask();
   if (!sm) return;
   Ptrs& P = *p_;
-  double* c[3] = {P.x, P.y, P.z};
-  double* v[3] = {P.vx, P.vy, P.vz};
+  struct Field {
+    double* f;
+    Mirror kind;
+    int axis;
+  };
+  std::vector<Field> f; // what is reflected with the particle (solver_columns(), kOnCrossing)
+  for (const SolverColumn& c : solver_columns())
+    if ((c.travel & kOnCrossing) && c.type == ColumnType::f64 && needed(c.need, scene_))
+      if (void* base = bound_column(P, c))
+        f.push_back({static_cast<double*>(base), c.mirror, c.axis});
+  const double* c[3] = {P.x, P.y, P.z};
   for (int a = 0; a < 3; ++a) {
     if (!(sm >> a & 1)) continue;
-    const double p0 = scene_.run.symmetry_point[a];
+    const double p0 = scene_.run.symmetry_point[a], p2 = 2.0 * p0;
+    const int m = 1 << a;
     for (std::uint64_t i = 0; i < P.n; ++i)
-      if (c[a][i] < p0) {
-        c[a][i] = 2.0 * p0 - c[a][i];
-        v[a][i] = -v[a][i];
-        if (P.S[0]) // the deviatoric stress is reflected with the particle
-          for (int t = 3; t < 6; ++t)
-            if ((kTa[t] == a) != (kTb[t] == a)) P.S[t][i] = -P.S[t][i];
-      }
+      if (c[a][i] < p0)
+        for (const Field& x : f)
+          x.f[i] = reflect_value(x.f[i], x.kind, x.axis, m, p2);
   }
 }
 
@@ -109,100 +237,24 @@ void Solver::make_mirrors(double cutoff) {
   ps_.resize(n0 + k);
   ps_.set_next_id(next);
   bind();
-  Ptrs& P = *p_;
-  std::uint64_t* id = ps_.u64(col::id);
-  const auto& p0 = scene_.run.symmetry_point;
-  for (std::uint64_t g = 0; g < k; ++g) {
-    const std::uint64_t r = n0 + g, s = mirror_src_[g];
-    const int m = mirror_mask_[g];
-    id[r] = id[s] | std::uint64_t(m) << 61; // unique, and fixed by the source: a stable order
-    P.body[r] = P.body[s];
-    P.mat[r] = P.mat[s];
-    P.m[r] = P.m[s];
-    P.sp[r] = P.sp[s];
-    P.rl[r] = P.rl[s];
-    double* c[6] = {P.x, P.y, P.z, P.xr, P.yr, P.zr};
-    for (int q = 0; q < 6; ++q) {
-      const int a = q % 3;
-      c[q][r] = m >> a & 1 ? 2.0 * p0[a] - c[q][s] : c[q][s];
-    }
-  }
+  const Ptrs& P = *p_;
+  mirror_columns(P, scene_, kAtBuild, Images{n0, k, mirror_src_.data(), mirror_mask_.data()});
   if (!skip_.empty()) skip_.resize(P.nt, 0);
 }
 
 void Solver::refresh_mirrors(int round) {
   const std::uint64_t k = mirror_src_.size();
   if (k == 0) return;
-  Ptrs& P = *p_;
-  const std::uint64_t n0 = mirror_from_;
-  const std::uint32_t* src = mirror_src_.data();
-  const std::uint8_t* mask = mirror_mask_.data();
-  auto copy = [&](double* f) {
-    if (!f) return;
-#pragma omp parallel for schedule(static)
-    for (std::uint64_t g = 0; g < k; ++g)
-      f[n0 + g] = f[src[g]];
-  };
-  // A vector field: component a negated (pos = false) or mirrored about the plane (pos = true).
-  auto vec = [&](double* f, int a, bool pos) {
-    if (!f) return;
-    const double p2 = 2.0 * scene_.run.symmetry_point[a];
-#pragma omp parallel for schedule(static)
-    for (std::uint64_t g = 0; g < k; ++g) {
-      const double v = f[src[g]];
-      f[n0 + g] = mask[g] >> a & 1 ? (pos ? p2 - v : -v) : v;
-    }
-  };
-  if (round == 1) {
-    double* pos[3] = {P.x, P.y, P.z};
-    double* vel[3] = {P.vx, P.vy, P.vz};
-    for (int a = 0; a < 3; ++a) {
-      vec(pos[a], a, true);
-      vec(vel[a], a, false);
-    }
-    for (std::uint64_t g = 0; g < k; ++g)
-      P.disturbed[n0 + g] = P.disturbed[src[g]];
-  } else if (round == 2) { // the packed rows (Solver::prepare), reflected
-    // A symmetric tensor (xx, yy, zz, xy, xz, yz) reflected along the mask's axes: the diagonal
-    // is unchanged, a shear component changes sign when one of its two axes is reflected.
-    auto reflect_tensor = [](double* t, int m) {
-      for (int c = 3; c < 6; ++c)
-        if (((m >> kTa[c]) ^ (m >> kTb[c])) & 1) t[c] = -t[c];
-    };
-    copy(P.p);
-    double p2[3];
-    for (int a = 0; a < 3; ++a)
-      p2[a] = 2.0 * scene_.run.symmetry_point[a];
-    PairIn* q = pk_.data();
-    AsIn* qs = P.qs ? pks_.data() : nullptr;
-#pragma omp parallel for schedule(static)
-    for (std::uint64_t g = 0; g < k; ++g) {
-      const int m = mask[g];
-      PairIn r = q[src[g]];
-      double* pos[3] = {&r.x, &r.y, &r.z};
-      double* vel[3] = {&r.vx, &r.vy, &r.vz};
-      for (int a = 0; a < 3; ++a)
-        if (m >> a & 1) *pos[a] = p2[a] - *pos[a], *vel[a] = -*vel[a];
-      reflect_tensor(r.s, m);
-      q[n0 + g] = r;
-      if (qs) {
-        AsIn u = qs[src[g]];
-        reflect_tensor(u.R, m);
-        qs[n0 + g] = u;
-      }
-    }
-  } else {
-    AccIn* qa = pka_.data();
-#pragma omp parallel for schedule(static)
-    for (std::uint64_t g = 0; g < k; ++g) {
-      const int m = mask[g];
-      AccIn r = qa[src[g]];
-      double* acc[3] = {&r.ax, &r.ay, &r.az};
-      double* acco[3] = {&r.aox, &r.aoy, &r.aoz};
-      for (int a = 0; a < 3; ++a)
-        if (m >> a & 1) *acc[a] = -*acc[a], *acco[a] = -*acco[a];
-      qa[n0 + g] = r;
-    }
+  const Images im{mirror_from_, k, mirror_src_.data(), mirror_mask_.data()};
+  mirror_columns(*p_, scene_, 1u << round, im);
+  double p2[3];
+  for (int a = 0; a < 3; ++a)
+    p2[a] = 2.0 * scene_.run.symmetry_point[a];
+  if (round == 2) { // the packed rows of the pair loops (Solver::prepare), reflected
+    mirror_rows(pk_.data(), p2, im);
+    if (p_->qs) mirror_rows(pks_.data(), p2, im);
+  } else if (round == 3) { // the packed accelerations, new and previous
+    mirror_rows(pka_.data(), p2, im);
   }
 }
 
