@@ -8,10 +8,11 @@
 // sources of every image an owned particle lists, and each rank lists what one process lists. An
 // image carries its source's state reflected: position mirrored, the velocity and acceleration
 // components along a reflected axis negated, the stress-like tensors' off-diagonal components
-// that mix a reflected and an unreflected axis negated; scalars copied. The pair loops then see
-// the complete neighbourhood, so the plane carries no shear and no normal motion in the mean: a
-// frictionless rigid wall or the mid-plane of a symmetric impact. docs/solver.md.
-#include "common/core/columns.hpp"
+// that mix a reflected and an unreflected axis negated; scalars copied: which columns, and each
+// one's kind, come from the column table (solver_columns.hpp), the packed pair rows from
+// reflect_row below. The pair loops then see the complete neighbourhood, so the plane carries no
+// shear and no normal motion in the mean: a frictionless rigid wall or the mid-plane of a
+// symmetric impact. docs/solver.md.
 #include "common/core/error.hpp"
 #include "common/physics/solver.hpp"
 #include "common/physics/solver_columns.hpp"
