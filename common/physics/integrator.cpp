@@ -261,7 +261,7 @@ void Solver::kick_drift(double dt) {
   const bool fail = scene_.physics.failure;
   const bool vh = scene_.physics.variable_h;
   const bool xs = scene_.physics.xsph.has_value();
-#pragma omp parallel for schedule(dynamic, 256) firstprivate(R)
+#pragma omp parallel for schedule(static) firstprivate(R)
   for (std::uint64_t i = 0; i < R.n; ++i) {
     const double ax = R.ax[i], ay = R.ay[i], az = R.az[i];
     if (has_rates(R.disturbed[i], ax, ay, az)) {
@@ -320,7 +320,7 @@ void Solver::prepare(double dt) {
   AccIn* qa;
   AsIn* qs;
   packed_rows(q, qa, qs);
-#pragma omp parallel for schedule(dynamic, 256) firstprivate(P)
+#pragma omp parallel for schedule(static) firstprivate(P)
   for (std::uint64_t i = 0; i < P.n; ++i) {
     const bool moving = c.kick && has_rates(P.disturbed[i], P.ax[i], P.ay[i], P.az[i]);
     Predicted s = predict(P, c, i, moving);
@@ -716,7 +716,7 @@ void Solver::post_kick2(double dt) {
   const bool vh = scene_.physics.variable_h;
   const double hlo = scene_.physics.h_min_factor, hhi = scene_.physics.h_max_factor;
   const double h2 = 0.5 * dt, q4 = 0.25 * dt;
-#pragma omp parallel for schedule(dynamic, 256) firstprivate(P)
+#pragma omp parallel for schedule(static) firstprivate(P)
   for (std::uint64_t i = 0; i < P.n; ++i) {
     if (!P.active[i]) continue; // quiet: every rate is zero
     const double ax = P.ax[i], ay = P.ay[i], az = P.az[i];
