@@ -98,6 +98,20 @@ PointBlocks lattice_blocks(const BodyLattice& L, int edge) {
   return B;
 }
 
+// The cut's density against its target (relative_density): an InputError saying why it was
+// not reached within `tolerance` (the pores too small, or the lattice too coarse).
+static void check_density_reached(const FoamCut& c, const std::string& key, double tolerance) {
+  if (!c.target || std::abs(c.density_count - *c.target) <= tolerance) return;
+  std::string why =
+      c.density_count > *c.target
+          ? "the pores cannot remove enough: at alpha = " + num(c.alpha) +
+                " the density is still " + num(c.density_count, 4)
+          : "the particle count cannot resolve it: the nearest reachable density is " +
+                num(c.density_count, 4) + " (use a finer spacing)";
+  throw InputError(key + ".relative_density = " + num(*c.target) + ": not reached within " +
+                   num(tolerance) + ": " + why);
+}
+
 FoamCut cut_foam(const BodyLattice& L, const PoreSet& P, const FoamParams& fp,
                  const std::string& key, double tolerance) {
   FoamCut c;
@@ -204,16 +218,7 @@ FoamCut cut_foam(const BodyLattice& L, const PoreSet& P, const FoamParams& fp,
     removed += r;
   c.kept = N - removed;
   c.density_count = double(c.kept) / double(N);
-  if (c.target && std::abs(c.density_count - *c.target) > tolerance) {
-    std::string why =
-        c.density_count > *c.target
-            ? "the pores cannot remove enough: at alpha = " + num(c.alpha) +
-                  " the density is still " + num(c.density_count, 4)
-            : "the particle count cannot resolve it: the nearest reachable density is " +
-                  num(c.density_count, 4) + " (use a finer spacing)";
-    throw InputError(key + ".relative_density = " + num(*c.target) + ": not reached within " +
-                     num(tolerance) + ": " + why);
-  }
+  check_density_reached(c, key, tolerance);
   return c;
 }
 
@@ -516,16 +521,7 @@ FoamCut cut_foam_slabs(const SlabWalk& W, const PoreSet& P, const FoamParams& fp
   removed = std::size_t(comm.sum(std::uint64_t(removed)));
   c.kept = N - removed;
   c.density_count = double(c.kept) / double(N);
-  if (c.target && std::abs(c.density_count - *c.target) > tolerance) {
-    std::string why =
-        c.density_count > *c.target
-            ? "the pores cannot remove enough: at alpha = " + num(c.alpha) +
-                  " the density is still " + num(c.density_count, 4)
-            : "the particle count cannot resolve it: the nearest reachable density is " +
-                  num(c.density_count, 4) + " (use a finer spacing)";
-    throw InputError(key + ".relative_density = " + num(*c.target) + ": not reached within " +
-                     num(tolerance) + ": " + why);
-  }
+  check_density_reached(c, key, tolerance);
   return c;
 }
 
