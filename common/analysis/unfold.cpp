@@ -23,7 +23,7 @@ struct Shear {
   const char* name;
   int a, b;
 };
-const Shear kShear[] = {{"sxy", 0, 1}, {"sxz", 0, 2}, {"syz", 1, 2}};
+const Shear kShear[] = {{col::sxy, 0, 1}, {col::sxz, 0, 2}, {col::syz, 1, 2}};
 } // namespace
 
 ParticleStore unfold_symmetry(const ParticleStore& ps, const RunSpec& run) {
