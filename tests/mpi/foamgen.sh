@@ -7,14 +7,7 @@
 # one-process streamed one. Bad input exits 2 on every rank with nothing written, and foamgen
 # without --stream refuses several ranks. Args: $1 = bin dir, $2 = source dir, $3 = mpiexec.
 set -u
-BIN=$1
-SRC=$2
-MPIEXEC=$3
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-export OMPI_MCA_mpi_yield_when_idle=1
+source "$(dirname "${BASH_SOURCE[0]}")/lib.bash" "$@" # BIN, SRC, MPIEXEC, T, fail, Open MPI settings
 D=$SRC/tests/cli/data
 mpi() { local n=$1; shift; "$MPIEXEC" -np "$n" -x OMP_NUM_THREADS=1 "$BIN/foamgen" "$@" -q --threads 1; }
 for s in stream-quarter stream-cuts; do

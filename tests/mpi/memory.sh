@@ -15,15 +15,8 @@
 # message buffers in the heap, some MB; G1 is some 90 MB here), or if the bisection cut the bar
 # along another axis (the ghost layer would then grow with N).
 set -euo pipefail
-BIN=$1
-SRC=$2
-MPIEXEC=$3
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.bash" "$@" # BIN, SRC, MPIEXEC, T, fail, Open MPI settings
 [[ -x /usr/bin/time ]] || fail "/usr/bin/time is missing (Debian package 'time', scripts/setup.sh)"
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-export OMPI_MCA_mpi_yield_when_idle=1
 cp "$SRC/tests/cli/data/mpi-memory.toml" "$T/m.toml"
 declare -A LEN=([1]="4 mm" [4]="16 mm")
 for k in 1 4; do

@@ -9,14 +9,7 @@
 # plate periodic in x and y; a slab periodic in x and y striking the wall z = 0 (periodic axes and
 # a plane together). Bad input (particles behind a plane, outside the periodic box) exits 2.
 set -euo pipefail
-BIN=$1
-SRC=$2
-MPIEXEC=$3
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-export OMPI_MCA_mpi_yield_when_idle=1 # waiting ranks give the core away (more ranks than cores)
+source "$(dirname "${BASH_SOURCE[0]}")/lib.bash" "$@" # BIN, SRC, MPIEXEC, T, fail, Open MPI settings
 mpi() { local n=$1; shift; "$MPIEXEC" -np "$n" -x OMP_NUM_THREADS=1 "$BIN/sphsolve" "$@" -q --threads 1; }
 one() { "$BIN/sphsolve" "$@" -q --threads 2; }
 command -v h5diff >/dev/null || fail "h5diff is missing (Debian package hdf5-tools)"

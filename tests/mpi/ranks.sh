@@ -8,14 +8,7 @@
 # (retire_when); a signal; diagnostics within round-off; a corrupt row in the second rank's share
 # is found (checksum chained over the ranks); bad input exits 2 on every rank.
 set -euo pipefail
-BIN=$1
-SRC=$2
-MPIEXEC=$3
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-export OMPI_MCA_mpi_yield_when_idle=1 # waiting ranks give the core away (more ranks than cores)
+source "$(dirname "${BASH_SOURCE[0]}")/lib.bash" "$@" # BIN, SRC, MPIEXEC, T, fail, Open MPI settings
 mpi() { local n=$1; shift; "$MPIEXEC" -np "$n" -x OMP_NUM_THREADS=1 "$BIN/sphsolve" "$@" -q --threads 1; }
 same() { cmp -s "$1" "$2" || fail "$1 differs from $2"; }
 # Files written by several ranks (each rank its rows, docs/mpi.md "Files") are dataset-identical
