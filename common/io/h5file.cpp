@@ -331,8 +331,8 @@ void create_parts_file(const std::string& file, const ParticleStore& ps, unsigne
       Hid sp = checked(H5Screate_simple(1, &dims, nullptr), H5Sclose, "create dataspace");
       Hid dcpl = untimed_dcpl();
 #if defined(SPH_PARALLEL_HDF5)
-      // The ranks write the rows collectively (write_rows_mpio): the storage is
-      // allocated here, once, without fill values (every row is written).
+      // The ranks write the rows at the same time (write_rows_mpio): the storage is allocated
+      // here, once, without fill values (every row is written), so no write changes metadata.
       checked(H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY), "set allocation time");
       checked(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "set fill time");
 #endif
@@ -349,8 +349,8 @@ void create_parts_file(const std::string& file, const ParticleStore& ps, unsigne
 }
 
 /// Writes column c's n rows at rows [first, first + n) of its dataset (at its final size
-/// `total`) in group g with the transfer properties xfer; n = 0 takes part with no rows (a
-/// collective MPI-IO write).
+/// `total`) in group g with the transfer properties xfer; with n = 0 the call selects no rows
+/// (a rank without rows still takes part in an MPI-IO write).
 void write_rows(hid_t g, const ParticleStore::Column& c, std::uint64_t first, std::uint64_t n,
                 std::uint64_t total, hid_t xfer) {
   Hid ds = checked(H5Dopen2(g, c.name.c_str(), H5P_DEFAULT), H5Dclose,
