@@ -15,12 +15,7 @@
 #     of G; measured 0.01 G at 10 x 10 mm and 20 x 20 mm, 0.06 G at 6 x 6 mm and 12 x 12 mm) and fixed buffers: the test asserts growth < 0.3 G (room for allocator noise).
 # (c) Bad input exits 2 before anything is written: no file under the output name, no
 #     temporary, and an older file there stays as it was.
-set -u
-BIN=$1
-SRC=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib/common.bash" "$@" # BIN, SRC, T, fail
 D=$SRC/tests/cli/data
 FG=("$BIN/foamgen" -q --threads 2)
 
