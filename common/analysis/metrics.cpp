@@ -180,7 +180,8 @@ WallOutcome wall_outcome(const ParticleStore& state_in, const Scene& scene, cons
     if (w0 > pv.rear0 + pv.spacing[i]) continue;
     w.rear_speed = std::max(w.rear_speed, std::abs(dot(Vec3{vx[i], vy[i], vz[i]}, n) - vmean));
   }
-  // Initial kinetic energy from the scene's body velocities; the largest of their speeds.
+  // Initial kinetic energy from the scene's body velocities (of the particles still in the state,
+  // for files that lack the run's record below); the largest of their speeds.
   const int wall = body_id(state, st.body);
   const std::int32_t* body = state.i32(col::body);
   std::vector<Vec3> v0(state.meta.body_names.size(), Vec3{0, 0, 0});
@@ -199,6 +200,9 @@ WallOutcome wall_outcome(const ParticleStore& state_in, const Scene& scene, cons
     const double u = vmean - dot(Vec3{vx[i], vy[i], vz[i]}, n); // relative to the wall
     if (u > 0) w.debris_energy += 0.5 * m[i] * u * u;
   }
+  // The run's own record of it (runs of this version on): it counts what has left the run too.
+  const auto ek0 = state.meta.attrs.find(kInitialKineticEnergy);
+  if (ek0 != state.meta.attrs.end() && ek0->second > 0) w.initial_energy = ek0->second;
   w.rest_speed = st.rest_speed ? *st.rest_speed : st.rest_fraction * vmax;
   w.debris_limit = st.debris_energy_fraction;
   w.debris_fraction = w.initial_energy > 0 ? w.debris_energy / w.initial_energy : 0.0;

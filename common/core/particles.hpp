@@ -12,6 +12,11 @@
 
 namespace sph {
 
+/// The attribute (meta.attrs) with a run's initial kinetic energy, J, over all its particles
+/// (Solver::start_fresh): what the run.stop probes measure the debris against, whatever has left
+/// the run since (particles out of the domain, retired bodies).
+inline constexpr const char* kInitialKineticEnergy = "run.initial_e_kin";
+
 enum class ColumnType { f64, i32, u64, u8 };
 
 enum ColumnFlags : unsigned {

@@ -11,6 +11,7 @@
 #include "common/core/error.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 #include <tuple>
@@ -399,6 +400,21 @@ void Solver::start_fresh() {
   for (int a = 0; a < 3; ++a)
     for (std::uint64_t i = 0; i < n; ++i)
       if (v[a][i] == 0.0) v[a][i] = 0.0; // no negative zeros: quiet skipping stays exact
+  // The run's initial kinetic energy, in the solver's metadata (so in the run.stop probes' states
+  // and the checkpoints, which carry it over a restart): what the probes measure the debris
+  // against, whatever has left the run since (particles out of the domain, retired bodies).
+  double ek = 0;
+  for (std::uint64_t i = 0; i < n; ++i)
+    ek += 0.5 * p_->m[i] * (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]);
+  // Rounded to 30 significant bits: the ranks' partial sums differ from one process's sum in the
+  // last bits, and the files must not differ with the number of ranks (tests/mpi/ranks.sh).
+  ek = comm_.sum(ek);
+  if (ek > 0) {
+    int ex;
+    std::frexp(ek, &ex);
+    ek = std::ldexp(std::round(std::ldexp(ek, 30 - ex)), ex - 30);
+  }
+  ps_.meta.attrs[kInitialKineticEnergy] = ek;
   double lo[3], hi[3];
   global_bounds(lo, hi);
   for (int a = 0; a < 3; ++a) {

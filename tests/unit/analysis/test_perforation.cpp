@@ -6,6 +6,7 @@
 #include "common/analysis/metrics.hpp"
 #include "common/core/columns.hpp"
 #include "common/core/error.hpp"
+#include "common/scene/scene.hpp"
 #include "tests/support/synthetic.hpp"
 
 #include <gtest/gtest.h>
@@ -226,4 +227,52 @@ TEST(Perforation, MetricsJsonCarriesTheCallAndItsReason) {
   rep = compute_metrics(ps, MetricsContext{}, {ms});
   EXPECT_FALSE(rep.json.find("wall")->find("perforated")->boolean());
   EXPECT_EQ(rep.json.find("wall")->find("perforation_reason")->str(), "none");
+}
+
+// The run.stop probe's debris energy is a share of the run's initial kinetic energy: the run's
+// own record of it (kInitialKineticEnergy, written by the solver) when the state has one, so the
+// share does not grow as particles leave the run (out of the domain, a retired body); the sum
+// over the particles still present otherwise (files of earlier versions).
+TEST(Perforation, WallOutcomeMeasuresDebrisAgainstTheRunsInitialEnergy) {
+  const double s = 0.25 * mm;
+  const Scene scene = parse_scene(R"(
+[scene]
+name = "probe"
+[discretization]
+spacing = "0.25 mm"
+[[body]]
+name = "projectile"
+material = "Al2024-T3"
+shape = { type = "sphere", center = ["0 mm", "0 mm", "3 mm"], radius = "1 mm" }
+velocity = ["0 km/s", "0 km/s", "-3 km/s"]
+[[body]]
+name = "wall"
+material = "Al2024-T3"
+shape = { type = "box", min = ["-5 mm", "-5 mm", "-2 mm"], max = ["5 mm", "5 mm", "0 mm"] }
+[run]
+end_time = "10 us"
+stop = { metric = "perforation", body = "wall" }
+)",
+                                  "probe scene");
+  ASSERT_TRUE(scene.run.stop.has_value());
+  const Vec3 v{0, 0, -3000};
+  auto ps = wall(s);
+  const std::uint64_t n_wall = ps.size();
+  add_lattice_box(ps, 0, {-1 * mm, -1 * mm, 2 * mm}, {1 * mm, 1 * mm, 4 * mm}, s, kRho, v);
+  double ek = 0;
+  for (auto i = n_wall; i < ps.size(); ++i)
+    ek += 0.5 * ps.f64(col::mass)[i] * 9e6;
+  ASSERT_GT(ek, 0.0);
+  // Half the projectile has left the run (removed), the rest still approaches the wall.
+  std::vector<std::uint8_t> keep(ps.size(), 1);
+  for (auto i = n_wall; i < ps.size(); i += 2)
+    keep[i] = 0;
+  ps.keep(keep);
+  const WallOutcome w_old = wall_outcome(ps, scene, *scene.run.stop);
+  EXPECT_NEAR(w_old.initial_energy, 0.5 * ek, 0.01 * ek) << "without the record: what is left";
+  ps.meta.attrs[kInitialKineticEnergy] = ek;
+  const WallOutcome w = wall_outcome(ps, scene, *scene.run.stop);
+  EXPECT_EQ(w.initial_energy, ek);
+  EXPECT_NEAR(w.debris_fraction, 0.5, 0.01) << w.text();
+  EXPECT_NEAR(w_old.debris_fraction, 1.0, 0.02) << w_old.text();
 }
