@@ -636,7 +636,12 @@ void Solver::compute_dt() {
   };
   constexpr std::uint64_t kNoId = ~std::uint64_t(0);
   Best best{std::numeric_limits<double>::infinity(), -1, 0, kNoId};
-#pragma omp parallel
+  // The time-bin estimate (Solver::binned_particle_steps), against the last step's dt (the
+  // reference changes by a few per cent a step; the bins are powers of two): the particles
+  // evaluated by the last force pass, each weighted 2^-k for its bin k = floor(log2(dt_i/dt)).
+  const double idt = dt_ > 0.0 ? 1.0 / dt_ : 0.0;
+  double ev = 0, bw = 0;
+#pragma omp parallel reduction(+ : ev, bw)
   {
     Best mine{std::numeric_limits<double>::infinity(), -1, 0, kNoId};
 #pragma omp for schedule(static) nowait
@@ -672,6 +677,12 @@ void Solver::compute_dt() {
         const double dd = cfl / dr;
         if (dd < d) d = dd, why = 2;
       }
+      if (idt > 0.0 && P.active[i]) {
+        int k;
+        std::frexp(std::min(d * idt, 1e9), &k); // d/dt in [2^(k-1), 2^k): bin k - 1
+        ev += 1.0;
+        bw += std::ldexp(1.0, -std::clamp(k - 1, 0, 30));
+      }
       if (d < mine.dt || (d == mine.dt && P.id[i] < mine.id))
         mine = {d, std::int64_t(i), why, P.id[i]};
     }
@@ -690,6 +701,7 @@ void Solver::compute_dt() {
     comm_.allreduce(c + 1, 1, Comm::Op::max);
     why = int(c[1]);
   }
+  evals_ += ev, bin_evals_ += bw;
   static const char* const kWhy[3] = {"cfl", "acceleration", "density"};
   limiter_ = kWhy[why];
   if (lim_id != kNoId) limiter_ += " #" + std::to_string(lim_id);

@@ -116,6 +116,13 @@ public:
   const Scene& scene() const { return scene_; }
   std::uint64_t memory_bytes() const;
   std::uint64_t pair_evaluations() const { return pair_evals_; }
+  /// Particle evaluations of this process's steps so far (the active particles of each step),
+  /// and what power-of-two time bins would have needed for the same steps: each particle
+  /// evaluated every 2^k steps, k = floor(log2(dt_i / dt)) for its own step dt_i (compute_dt's
+  /// rules), without a neighbour limiter, so an upper bound of what individual time steps save
+  /// (docs/performance.md, "What individual time steps could save").
+  double evaluated_particle_steps() const { return evals_; }
+  double binned_particle_steps() const { return bin_evals_; }
   /// Neighbour-list builds in this process so far.
   std::uint64_t list_rebuilds() const { return rebuilds_; }
   /// The common list skin now, in smoothing lengths (a particle moving fast against the reference
@@ -192,6 +199,7 @@ private:
   std::string limiter_;
   std::uint64_t n_active_ = 0;
   std::uint64_t pair_evals_ = 0;
+  double evals_ = 0, bin_evals_ = 0;
   std::uint64_t rebuilds_ = 0;
   bool initialised_ = false;
   bool prepared_ = false;  ///< prepare has evaluated every particle once in this process

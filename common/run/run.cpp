@@ -683,6 +683,8 @@ void RunDriver::report() const {
   const Solver& solver = *solver_;
   const Diagnostics d = solver.diagnostics();
   const double pair_evals = comm_.sum(double(solver.pair_evaluations()));
+  const double ev = comm_.sum(solver.evaluated_particle_steps());
+  const double bw = comm_.sum(solver.binned_particle_steps());
   if (opt_.verbose && root_) {
     std::printf("sphsolve: %s at t = %.6g us after %lld steps (%lld this run) in %.1f s: "
                 "%.3g particle-steps/s, %llu particles, %.3g pair evaluations, %llu list "
@@ -699,6 +701,11 @@ void RunDriver::report() const {
                 "int %.6g J total %.9g J; removed %llu particles\n",
                 d.mass, d.px, d.py, d.pz, d.e_kin, d.e_int, d.e_total(),
                 (unsigned long long)d.removed_count);
+    if (ev > 0)
+      std::printf("sphsolve: time bins: %.4g particle evaluations this run; power-of-two time "
+                  "bins (each particle at its own step, no neighbour limiter) would need %.4g "
+                  "(%.1f %%)\n",
+                  ev, bw, 100.0 * bw / ev);
     std::printf("sphsolve: files: input read in %.3g s; %ld states written in %.3g s (%.3g s "
                 "each%s)\n",
                 io_.read, io_.files, io_.write, io_.files ? io_.write / io_.files : 0.0,

@@ -877,3 +877,31 @@ TEST(Solver, CheckpointOfAnOlderVersionIsRefusedByName) {
     }
   }
 }
+
+// The time-bin estimate (Solver::binned_particle_steps): two blocks at rest, apart, one at 2.5
+// times the other's spacing. Every particle is evaluated each step (quiet skipping off); each one's
+// own step is C h / (2 c_l) (a uniform solid at rest), so the coarse block's particles (2.5 times
+// the step) are in bin 1 (every second step) and the fine one's in bin 0: bins would need n_fine +
+// n_coarse / 2 of the n_fine + n_coarse evaluations of a step (the first step has no reference step
+// and is not counted).
+TEST(Solver, TimeBinEstimateOfTwoSpacings) {
+  Scene sc = parse_scene(
+      base_scene("strength = true\nfailure = false\n", "end_time = 1\nquiet_skipping = false"),
+      "t");
+  ParticleStore ps;
+  const double rho0 = library_material("Al2024-T3", "m").rho0;
+  const double dx = 1e-4;
+  add_block(ps, {0, 0, -6 * dx}, {6 * dx, 6 * dx, 0}, dx, rho0, {0, 0, 0}, 0, 0);
+  const std::uint64_t n_fine = ps.size();
+  add_block(ps, {0, 0, 10 * dx}, {10 * dx, 10 * dx, 20 * dx}, 2.5 * dx, rho0, {0, 0, 0}, 1, 0);
+  const std::uint64_t n_coarse = ps.size() - n_fine;
+  ps.meta.body_names = {"a", "b"};
+  ps.meta.material_names = {"Al2024-T3"};
+  Solver s(sc, ps);
+  constexpr int kSteps = 5;
+  for (int k = 0; k < kSteps; ++k)
+    s.step();
+  const double n = double(n_fine + n_coarse);
+  EXPECT_EQ(s.evaluated_particle_steps(), (kSteps - 1) * n);
+  EXPECT_EQ(s.binned_particle_steps(), (kSteps - 1) * (double(n_fine) + 0.5 * double(n_coarse)));
+}
