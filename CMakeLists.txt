@@ -16,6 +16,13 @@ option(SPH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SPH_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; make fuzz)" OFF)
 option(SPH_NATIVE "Tune for the build machine (-march=native)" ON)
 option(SPH_MPI "Build sphsolve's MPI domain decomposition when MPI is installed" ON)
+# The pair loops' packed rows in single precision (64 instead of 128 bytes; the arithmetic stays
+# double): a measured experiment of issue 28 item 3, off by default (docs/performance.md, "Lighter
+# pair rows"): energy is then conserved to the rows' rounding, not to round-off.
+option(SPH_PAIR_SINGLE "Pack the pair loops' inputs in single precision (experimental)" OFF)
+if(SPH_PAIR_SINGLE)
+  add_compile_definitions(SPH_PAIR_SINGLE=1)
+endif()
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 reports false -Wrestrict positives inside std::string at -O3 (GCC bug 105329).

@@ -11,9 +11,16 @@ namespace sph {
 /// MPI ghosts and mirror images, so that a neighbour's data is two cache lines instead of a
 /// dozen columns: predicted position, h, predicted velocity, mass; predicted density, sound speed
 /// and the momentum-bracket stress s = (S - p I) / rho^2 (xx, yy, zz, xy, xz, yz).
+/// The rows' number type: double, or float with the build option SPH_PAIR_SINGLE (one cache line
+/// a row; the pair arithmetic stays double: the loops convert on load).
+#if defined(SPH_PAIR_SINGLE) && SPH_PAIR_SINGLE
+using pair_real = float;
+#else
+using pair_real = double;
+#endif
 struct alignas(64) PairIn {
-  double x, y, z, h, vx, vy, vz, m;
-  double rho, cs, s[6];
+  pair_real x, y, z, h, vx, vy, vz, m;
+  pair_real rho, cs, s[6];
 };
 /// Packed accelerations for the second pass of the compatible energy update: the new (a) and
 /// the previous force pass's (ao), and the mass (as in PairIn); padded to one cache line.

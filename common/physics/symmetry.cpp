@@ -116,7 +116,7 @@ void mirror_columns(const Solver::Ptrs& P, const Scene& sc, unsigned bit, const 
 
 /// A symmetric tensor (xx, yy, zz, xy, xz, yz) reflected along the mask's axes: the diagonal
 /// is unchanged, a shear component changes sign when one of its two axes is reflected.
-void reflect_tensor(double* t, int m) {
+template <class T> void reflect_tensor(T* t, int m) {
   for (int c = 3; c < 6; ++c)
     if (((m >> kTa[c]) ^ (m >> kTb[c])) & 1) t[c] = -t[c];
 }
@@ -125,10 +125,10 @@ void reflect_tensor(double* t, int m) {
 // loop write them as whole rows, so an image's row is its source's, copied and reflected in one
 // go (p2[a] = 2 p_a).
 void reflect_row(PairIn& r, int m, const double* p2) {
-  double* pos[3] = {&r.x, &r.y, &r.z};
-  double* vel[3] = {&r.vx, &r.vy, &r.vz};
+  pair_real* pos[3] = {&r.x, &r.y, &r.z};
+  pair_real* vel[3] = {&r.vx, &r.vy, &r.vz};
   for (int a = 0; a < 3; ++a)
-    if (m >> a & 1) *pos[a] = p2[a] - *pos[a], *vel[a] = -*vel[a];
+    if (m >> a & 1) *pos[a] = pair_real(p2[a] - *pos[a]), *vel[a] = -*vel[a];
   reflect_tensor(r.s, m);
 }
 void reflect_row(AsIn& r, int m, const double*) {

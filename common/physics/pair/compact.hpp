@@ -28,6 +28,16 @@ template <bool PAD> inline void pad_list(std::uint32_t* out, std::uint32_t n, st
   }
 }
 
+#if defined(__AVX2__)
+// A row's x, y, z, h as four doubles (converted from single precision with SPH_PAIR_SINGLE).
+inline __m256d load_xyzh(const PairIn& r) {
+  if constexpr (sizeof(pair_real) == 4)
+    return _mm256_cvtps_pd(_mm_load_ps(reinterpret_cast<const float*>(&r.x)));
+  else
+    return _mm256_load_pd(reinterpret_cast<const double*>(&r.x));
+}
+#endif
+
 // i's list compacted to the neighbours within the kernel support (the list also holds those in
 // the skin), into `jl`; returns their count. With PAD the list is padded to a multiple of kLanes
 // with the dummy row `dummy` (the packed row after the last: far away, massless, so every term
@@ -51,8 +61,8 @@ inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const st
     const __m256d vh = _mm256_set1_pd(qi.h), half = _mm256_set1_pd(0.5);
     const __m256d s2 = _mm256_set1_pd(kernel_support2); // in_support's (2 h_ij)^2
     for (; k + 4 <= cnt; k += 4) {
-      const __m256d r0 = _mm256_load_pd(&Q[idx[k]].x), r1 = _mm256_load_pd(&Q[idx[k + 1]].x);
-      const __m256d r2 = _mm256_load_pd(&Q[idx[k + 2]].x), r3 = _mm256_load_pd(&Q[idx[k + 3]].x);
+      const __m256d r0 = load_xyzh(Q[idx[k]]), r1 = load_xyzh(Q[idx[k + 1]]);
+      const __m256d r2 = load_xyzh(Q[idx[k + 2]]), r3 = load_xyzh(Q[idx[k + 3]]);
       const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
       const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
       const __m256d dx = _mm256_sub_pd(vx, _mm256_permute2f128_pd(t0, t2, 0x20));
@@ -76,9 +86,9 @@ inline std::uint32_t compact_list(const PairIn* Q, const PairConsts& K, const st
 #endif
   for (; k < cnt; ++k) {
     const std::uint32_t j = idx[k];
-    double dx = qi.x - Q[j].x, dy = qi.y - Q[j].y, dz = qi.z - Q[j].z;
+    double dx = double(qi.x) - Q[j].x, dy = double(qi.y) - Q[j].y, dz = double(qi.z) - Q[j].z;
     min_image<PER>(K, dx, dy, dz);
-    const double hij = 0.5 * (qi.h + Q[j].h);
+    const double hij = 0.5 * (double(qi.h) + Q[j].h);
     out[n] = j;
     const bool in = in_support(dx * dx + dy * dy + dz * dz, hij);
     n += in;

@@ -24,8 +24,8 @@ inline void contact_traction(const Solver::Ptrs& P, const PairConsts& K, std::ui
                              std::uint32_t j, const PairIn& qi, const PairIn& qj, const PairGeom& g,
                              double Pi, double& tx, double& ty, double& tz) {
   // p/rho^2 as Solver::prepare forms it for the bracket (the same operations)
-  const double pri = P.p[i] * (1.0 / (qi.rho * qi.rho));
-  const double prj = P.p[j] * (1.0 / (qj.rho * qj.rho));
+  const double pri = P.p[i] * (1.0 / (double(qi.rho) * qi.rho));
+  const double prj = P.p[j] * (1.0 / (double(qj.rho) * qj.rho));
   const double iso = -(std::max(pri, 0.0) + std::max(prj, 0.0) + Pi);
   tx = iso * g.gx;
   ty = iso * g.gy;
@@ -35,7 +35,7 @@ inline void contact_traction(const Solver::Ptrs& P, const PairConsts& K, std::ui
   if (r2 < d * d && r2 > 0.0) {
     const double r = std::sqrt(r2);
     const double f = std::min(K.bulk[P.mat[i]], K.bulk[P.mat[j]]) * d * (d - r);
-    const double c = f / (r * qi.m * qj.m);
+    const double c = f / (r * double(qi.m) * qj.m);
     tx += c * g.dx;
     ty += c * g.dy;
     tz += c * g.dz;

@@ -50,14 +50,15 @@ struct PairGeom {
 template <bool PER>
 inline PairGeom pair_geometry(const PairConsts& K, const PairIn& qi, const PairIn& qj) {
   PairGeom g;
-  g.dx = qi.x - qj.x, g.dy = qi.y - qj.y, g.dz = qi.z - qj.z;
+  g.dx = double(qi.x) - qj.x, g.dy = double(qi.y) - qj.y, g.dz = double(qi.z) - qj.z;
   min_image<PER>(K, g.dx, g.dy, g.dz);
   g.r2 = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
-  g.hij = 0.5 * (qi.h + qj.h); // = h_i for equal h (exactly): symmetric for mixed spacings
+  g.hij = 0.5 * (double(qi.h) + qj.h); // = h_i for equal h (exactly): symmetric for mixed spacings
   double F;
   kernel_pair_F(std::sqrt(g.r2), g.hij, g.w, F);
   g.gx = g.dx * F, g.gy = g.dy * F, g.gz = g.dz * F;
-  g.vijx = qi.vx - qj.vx, g.vijy = qi.vy - qj.vy, g.vijz = qi.vz - qj.vz;
+  g.vijx = double(qi.vx) - qj.vx, g.vijy = double(qi.vy) - qj.vy;
+  g.vijz = double(qi.vz) - qj.vz;
   return g;
 }
 

@@ -29,10 +29,11 @@ inline void momentum_traction(const Solver::Ptrs& P, const PairConsts& K, std::u
     (void)i, (void)j;
   }
   const double gx = g.gx, gy = g.gy, gz = g.gz;
-  double Txx = qi.s[0] + qj.s[0] - Pi;
+  double Txx = double(qi.s[0]) + qj.s[0] - Pi;
   if constexpr (STR) {
-    double Tyy = qi.s[1] + qj.s[1] - Pi, Tzz = qi.s[2] + qj.s[2] - Pi;
-    double Txy = qi.s[3] + qj.s[3], Txz = qi.s[4] + qj.s[4], Tyz = qi.s[5] + qj.s[5];
+    double Tyy = double(qi.s[1]) + qj.s[1] - Pi, Tzz = double(qi.s[2]) + qj.s[2] - Pi;
+    double Txy = double(qi.s[3]) + qj.s[3], Txz = double(qi.s[4]) + qj.s[4];
+    double Tyz = double(qi.s[5]) + qj.s[5];
     if constexpr (ASM != 0) {
       const AsIn &ai = P.qs[i], &aj = P.qs[j];
       const double f =
