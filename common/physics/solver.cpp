@@ -162,7 +162,7 @@ const std::vector<SolverColumn>& solver_columns() {
     three(X0, F, kPersist, "m", Need::always, Mirror::position, none, 0, Init::copy, X);
     six(S, kPersist, "Pa", Need::strength, &P::S, kOnCrossing);
     c.push_back(scalar(col::eps_p, kPersist, "1", Need::strength, &P::eps_p));
-    six(dS, kCheckpoint, "Pa/s", Need::strength, &P::dS);
+    six(dS, kCheckpoint, "Pa/s", Need::strength, &P::dS, kOnCrossing);
     six(Sp, kScratch, "Pa", Need::strength_friction, &P::Sp);
     c.push_back(scalar("edot", kCheckpoint, "1/s", Need::strength, &P::edot));
     c.push_back(scalar("cl", kCheckpoint, "m/s", Need::strength, &P::cl));
@@ -170,7 +170,8 @@ const std::vector<SolverColumn>& solver_columns() {
     c.push_back(scalar("rf", kScratch, "1", Need::strength, &P::rf));
     c.push_back(scalar(col::damage, kPersist, "1", Need::failure, &P::dmg));
     c.push_back(flag(col::failed, kPersist, Need::failure, &P::failed));
-    three(A, F, kCheckpoint, "m/s^2", Need::always, Mirror::vector, {&P::ax, &P::ay, &P::az}, 0);
+    three(A, F, kCheckpoint, "m/s^2", Need::always, Mirror::vector, {&P::ax, &P::ay, &P::az},
+          kOnCrossing);
     c.push_back(scalar("drho", kCheckpoint, "kg/m^3/s", Need::always, &P::drho));
     c.push_back(scalar("Q", kCheckpoint, "W/kg", Need::always, &P::Q));
     c.push_back(scalar("Cc", kCheckpoint, "W/kg/s", Need::always, &P::Cc));
@@ -195,10 +196,11 @@ const std::vector<SolverColumn>& solver_columns() {
       r.init = Init::copy, r.from = col::h;
       c.push_back(r);
     }
-    three(Xs, F, kCheckpoint, "m/s", Need::xsph, Mirror::vector, {&P::xsx, &P::xsy, &P::xsz}, 0);
+    three(Xs, F, kCheckpoint, "m/s", Need::xsph, Mirror::vector, {&P::xsx, &P::xsy, &P::xsz},
+          kOnCrossing);
     // The wall friction's part of a (symmetry.cpp).
     three(Af, F, kCheckpoint, "m/s^2", Need::friction, Mirror::vector, {&P::afx, &P::afy, &P::afz},
-          0);
+          kOnCrossing);
     { // full viscosity until the first pass
       SolverColumn r = scalar("fbal", kCheckpoint, "1", Need::balsara, &P::fbal);
       r.init = Init::one;

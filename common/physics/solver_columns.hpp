@@ -46,7 +46,9 @@ enum class Mirror : std::uint8_t { scalar, id, vector, position, tensor };
 /// a new ghost or image at the list build (round 0), and in the step's refresh rounds 1 (before
 /// the activity test), 2 (after the equation of state) and 3 (the compatible energy sums); and
 /// whether it is reflected in place, as its Mirror kind says, when its particle drifts through a
-/// plane and is put back as its own image (Solver::reflect_crossed: position, velocity, S).
+/// plane and is put back as its own image (Solver::reflect_crossed: position, velocity, S and the
+/// rates the next prediction reads, a, dS, the XSPH velocity and the friction's part of a; x0,
+/// bound to no pointer, keeps the particle's own start).
 /// The packed pair rows (PairIn, AsIn in round 2, AccIn in round 3) travel as whole rows beside
 /// the columns: Solver::prepare writes them row by row, so a row is one copy (and one
 /// reflection, reflect_row in symmetry.cpp) rather than a column each.

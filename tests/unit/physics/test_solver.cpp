@@ -905,3 +905,59 @@ TEST(Solver, TimeBinEstimateOfTwoSpacings) {
   EXPECT_EQ(s.evaluated_particle_steps(), (kSteps - 1) * n);
   EXPECT_EQ(s.binned_particle_steps(), (kSteps - 1) * (double(n_fine) + 0.5 * double(n_coarse)));
 }
+
+// A particle that drifts through a symmetry plane is put back as its own mirror image
+// (Solver::reflect_crossed), with its whole state reflected: position, velocity, deviatoric
+// stress, and the rates the next prediction reads (acceleration, stress rate), so that it is the
+// state of its partner in the mirrored problem. A small cluster thrown at the plane x = 0 at
+// 1.5 km/s, crushed against its images until particles creep through the plane, against the full
+// problem (the cluster and its mirror cluster, no plane): the half model's particles stay the
+// full model's on the + side (with the rates left unreflected, the prediction after a crossing
+// pushes the image the wrong way).
+TEST(Solver, ACrossingOfASymmetryPlaneReflectsTheWholeState) {
+  const double rho0 = library_material("Al2024-T3", "m").rho0;
+  const double dx = 1e-4;
+  const Vec3 v{-1500, 0, 300};
+  auto run = [&](bool half) {
+    Scene sc = parse_scene(base_scene("strength = true\nfailure = false\n",
+                                      std::string("end_time = 1\nquiet_skipping = false\n") +
+                                          (half ? "symmetry = [\"x\"]\n" : "")),
+                           "t");
+    ParticleStore ps;
+    add_block(ps, {2 * dx, 2 * dx, 2 * dx}, {4 * dx, 4 * dx, 4 * dx}, dx, rho0, v, 0, 0);
+    if (!half)
+      add_block(ps, {-4 * dx, 2 * dx, 2 * dx}, {-2 * dx, 4 * dx, 4 * dx}, dx, rho0,
+                {-v[0], v[1], v[2]}, 0, 0);
+    ps.meta.body_names = {"a", "b"};
+    ps.meta.material_names = {"Al2024-T3"};
+    Solver s(sc, ps);
+    for (int k = 0; k < 200; ++k) // the first crossing is at step 162 (the second at 212)
+      s.step();
+    ParticleStore own = s.particles(); // without the mirror images after the owned rows
+    std::vector<std::uint8_t> keep(own.size(), 0);
+    std::fill(keep.begin(), keep.begin() + std::ptrdiff_t(s.owned_count()), 1);
+    own.keep(keep);
+    return own;
+  };
+  const ParticleStore h = run(true), f = run(false);
+  ASSERT_EQ(f.size(), 2 * h.size());
+  double worst_v = 0;
+  std::uint64_t crossed = 0;
+  for (std::uint64_t i = 0; i < h.size(); ++i) {
+    // the full model's particle on the + side nearest to it
+    std::uint64_t best = 0;
+    double d2 = 1e300;
+    for (std::uint64_t j = 0; j < f.size(); ++j) {
+      if (f.f64(col::x)[j] < 0) continue;
+      const double a = f.f64(col::x)[j] - h.f64(col::x)[i], b = f.f64(col::y)[j] - h.f64(col::y)[i],
+                   c = f.f64(col::z)[j] - h.f64(col::z)[i];
+      if (a * a + b * b + c * c < d2) d2 = a * a + b * b + c * c, best = j;
+    }
+    EXPECT_LT(std::sqrt(d2), 1e-9 * dx) << "particle " << i;
+    crossed += f.u64(col::id)[best] != h.u64(col::id)[i]; // the partner took its place
+    for (const char* c : {col::vx, col::vy, col::vz})
+      worst_v = std::max(worst_v, std::fabs(f.f64(c)[best] - h.f64(c)[i]));
+  }
+  EXPECT_GT(crossed, 0u) << "no particle crossed the plane: the test tests nothing";
+  EXPECT_LT(worst_v, 1e-6) << "m/s: the half model left the full one";
+}
