@@ -53,6 +53,26 @@ bool Footprint::covered(const P2& p) const {
   return std::isfinite(top(p));
 }
 
+bool Footprint::covered_within(const P2& p, double tol) const {
+  if (sq_.empty()) return false;
+  const double inv = 1.0 / cell_;
+  // Squares are listed in the cells they overlap: search the cells within tol of p.
+  const auto i0 = static_cast<std::int64_t>(std::floor((p[0] - tol) * inv));
+  const auto i1 = static_cast<std::int64_t>(std::floor((p[0] + tol) * inv));
+  const auto j0 = static_cast<std::int64_t>(std::floor((p[1] - tol) * inv));
+  const auto j1 = static_cast<std::int64_t>(std::floor((p[1] + tol) * inv));
+  for (auto i = i0; i <= i1; ++i)
+    for (auto j = j0; j <= j1; ++j)
+      if (const auto* list = cell_list(i, j))
+        for (auto k : *list) {
+          const Square& s = sq_[k];
+          if (std::abs(p[0] - s.u) <= s.half + tol + eps_ &&
+              std::abs(p[1] - s.v) <= s.half + tol + eps_)
+            return true;
+        }
+  return false;
+}
+
 double Footprint::top(const P2& p) const {
   if (sq_.empty()) return -std::numeric_limits<double>::infinity();
   const double inv = 1.0 / cell_;
@@ -79,10 +99,10 @@ inline bool slab(double p, double d, double lo, double hi, double& t0, double& t
 }
 } // namespace
 
-double Footprint::cast(const P2& p, const P2& d) const {
+double Footprint::cast(const P2& p, const P2& d, double tol) const {
   const double inf = std::numeric_limits<double>::infinity();
   if (sq_.empty()) return inf;
-  if (covered(p)) return 0.0;
+  if (tol > 0.0 ? covered_within(p, tol) : covered(p)) return 0.0;
   // Where the ray leaves the bounding box (or misses it).
   double b0 = 0, b1 = inf;
   if (!slab(p[0], d[0], bbox_[0], bbox_[2], b0, b1) ||
@@ -105,7 +125,7 @@ double Footprint::cast(const P2& p, const P2& d) const {
       for (auto k : *list) {
         const Square& s = sq_[k];
         double t0 = 0, t1 = inf;
-        const double h = s.half + eps_;
+        const double h = s.half + eps_ + tol;
         if (slab(p[0], d[0], s.u - h, s.u + h, t0, t1) &&
             slab(p[1], d[1], s.v - h, s.v + h, t0, t1))
           best = std::min(best, t0);

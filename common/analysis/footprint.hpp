@@ -33,11 +33,15 @@ public:
   const std::vector<Square>& squares() const { return sq_; }
   /// Whether any square contains p (closed squares, with a tolerance of 1e-9 of a side).
   bool covered(const P2& p) const;
+  /// Whether a square comes within `tol` of p (its sides grown by tol): p lies at most in a seam
+  /// or gap 2 tol wide (measure_hole: a seam between lattice columns is not a hole).
+  bool covered_within(const P2& p, double tol) const;
   /// Highest top face over p, or -inf when p is not covered.
   double top(const P2& p) const;
   /// Distance along the unit direction d from p to the first square boundary hit; 0 when p
   /// is covered; +inf when the ray leaves the footprint's bounding box without a hit.
-  double cast(const P2& p, const P2& d) const;
+  /// With `tol` > 0 the squares are grown by tol (seams and gaps up to 2 tol wide are closed).
+  double cast(const P2& p, const P2& d, double tol = 0.0) const;
   /// Bounding box of all squares: {umin, vmin, umax, vmax}.
   const std::array<double, 4>& bbox() const { return bbox_; }
   double cell() const { return cell_; }

@@ -32,7 +32,11 @@ HoleResult measure_hole(const ParticleStore& ps, const PlateView& pv, const Hole
   r.holes = r.through_holes.size();
 
   std::array<double, 2> start = q0;
-  if (fp.covered(q0)) {
+  // A gap narrower than a spacing at the impact point is a seam between lattice columns, not a
+  // hole: an impact point on a lattice corner is uncovered as soon as the columns around it
+  // move apart by a rounding, and the rays from it along the seams would measure a hole the
+  // size of the disturbed region (tests/unit/analysis/test_perforation.cpp).
+  if (fp.covered_within(q0, 0.5 * pv.s_min)) {
     if (r.through_holes.empty()) {
       r.note = "no hole: the impact point is covered by the plate";
       r.centre_uv = q0;

@@ -51,6 +51,11 @@ PerforationCall call_perforation(const ParticleStore& ps, const PlateView& pv,
   // width: it gets the longest of the rays that hit (all of them leaving: the plate is gone
   // round the point, and the width is the footprint's extent). The gap at the impact point
   // (which may reach the plate's edge) and every enclosed through-gap.
+  // Seams between lattice columns up to a fifth of a spacing wide (a wall stretched by up to 20 %)
+  // are closed for the width: a ray along a seam of a stretched region would otherwise run on
+  // to where the seams close and measure the stretched region, not a gap
+  // (Perforation.SeamsBetweenLatticeColumnsAreNotHoles).
+  const double seam = 0.1 * pv.s_min;
   auto consider = [&](const std::array<double, 2>& centre) {
     const Footprint& fp = *pv.footprint;
     const int n = std::max(rays, 8);
@@ -58,7 +63,7 @@ PerforationCall call_perforation(const ParticleStore& ps, const PlateView& pv,
     double longest = -1;
     for (int k = 0; k < n; ++k) {
       const double th = 2.0 * std::numbers::pi * k / n;
-      prof[static_cast<std::size_t>(k)] = fp.cast(centre, {std::cos(th), std::sin(th)});
+      prof[static_cast<std::size_t>(k)] = fp.cast(centre, {std::cos(th), std::sin(th)}, seam);
       if (std::isfinite(prof[static_cast<std::size_t>(k)]))
         longest = std::max(longest, prof[static_cast<std::size_t>(k)]);
     }

@@ -192,6 +192,38 @@ TEST(Perforation, CleanThroughHoleIsPerforated) {
   }
 }
 
+// The impact point (0, 0) lies on a corner of the lattice's columns (an even number of them
+// across): a stretch of the wall about it by a rounding (1e-9) or by 2 % opens the seams between
+// the columns there, and a seam is no hole (it once was: the rays from the corner ran along the
+// seams and measured a "through-hole" the size of the stretched region). A real hole at the same
+// point still counts.
+TEST(Perforation, SeamsBetweenLatticeColumnsAreNotHoles) {
+  for (double s : kSpacings) {
+    for (double strain : {1e-9, 0.02}) {
+      // Stretched about the impact point only, as a wall is while a disturbance spreads from
+      // it: the seams open within 2 mm and stay closed beyond.
+      auto stretched = [&](ParticleStore ps) {
+        for (std::uint64_t i = 0; i < ps.size(); ++i) {
+          const double x = ps.f64(col::x)[i], y = ps.f64(col::y)[i];
+          const double q = std::max(0.0, 1.0 - (x * x + y * y) / (4 * mm * mm));
+          const double f = 1.0 + strain * q * q; // none from 2 mm out
+          ps.f64(col::x)[i] = f * x;
+          ps.f64(col::y)[i] = f * y;
+        }
+        return ps;
+      };
+      auto r = call(stretched(wall(s)));
+      EXPECT_FALSE(r.perforated) << "spacing " << s << ", strain " << strain << ": "
+                                 << r.call.reason;
+      EXPECT_FALSE(r.through_hole);
+      auto h = call(
+          stretched(wall(s, [&](const Vec3& x) { return std::hypot(x[0], x[1]) >= 1.0 * mm; })));
+      EXPECT_TRUE(h.perforated) << "spacing " << s << ", strain " << strain;
+      EXPECT_NEAR(h.call.hole_width, 2 * mm, 1.5 * s);
+    }
+  }
+}
+
 TEST(Perforation, DefaultSpallLimitIsAQuarterThicknessSphere) {
   auto ps = wall(0.25 * mm);
   PlateOptions po;
