@@ -8,7 +8,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
+
 int main(int argc, char** argv) {
+  // Line by line even into a pipe or a file (a case's `| tee log.sphsolve`): the run.stop probes'
+  // lines are in the log as they happen, and a killed run's log keeps them.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   sph::MpiSession mpi(argc, argv); // only under mpirun / srun (docs/mpi.md)
   const sph::Comm comm = sph::Comm::world();
   CLI::App app{"sphsolve: SPH solver for hypervelocity impact on metals and foams.\n"

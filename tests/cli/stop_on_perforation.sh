@@ -47,6 +47,26 @@ n_rest=$(grep -c ": at rest" "$T/out2.txt")
 [[ $n_rest -ge 2 ]] || fail "$n_rest samples at rest before the stop"
 echo "not perforated: stopped at $t2 us"
 
+# The probes' lines reach a log file as they happen (stdout is line-buffered into a pipe or a
+# file, as a case's `| tee log.sphsolve`): the first sample's line (at 10 us, about a second in
+# here) is in the file within 6 s while the run goes on; a block buffer would hold it until 4 kB
+# of lines (20 samples, 200 us, some 20 s) had come. Then the run is killed.
+"$BIN/sphsolve" "$SCENE" "$T/p2.h5" -o "$T/run3" -q --threads 1 --set 'run.end_time=1 ms' \
+  --set "$V" --set 'run.stop={metric="perforation", body="plate", every="10 us", rest_speed="0.001 m/s"}' \
+  >"$T/out3.txt" &
+pid=$!
+for _ in $(seq 1 120); do
+  grep -q "plate: perforated: no" "$T/out3.txt" && break
+  sleep 0.05
+done
+running=0
+kill -0 $pid 2>/dev/null && running=1
+kill -9 $pid 2>/dev/null || true
+wait $pid 2>/dev/null || true
+[[ $running -eq 1 ]] || fail "the run ended before it was killed: $(cat "$T/out3.txt")"
+grep -q "plate: perforated: no" "$T/out3.txt" || fail "no probe line in the log of the running run"
+echo "probe lines in the log of the running run: $(grep -c "perforated: no" "$T/out3.txt")"
+
 # Bad input: exit 2 naming the key; nothing written.
 "$BIN/sphsolve" "$SCENE" "$T/p.h5" -o "$T/bad" -q \
   --set 'run.stop={metric="perforation", body="plate", debris_energy_fraction=0}' \
