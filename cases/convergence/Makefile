@@ -24,9 +24,21 @@ SET_av-low   := --set 'physics.artificial_viscosity={alpha=0.5,beta=1.0}'
 SET_av-high  := --set 'physics.artificial_viscosity={alpha=2.5,beta=2.5}'
 SET_balsara  := --set physics.viscosity_switch=balsara
 
+# Lattice realisations (issue 27 item 7: the hole with its error bar): the full model at each of
+# RSPACINGS with the particle arrangement changed, beside the cubic run of the spacing series
+# (out/s<h>): the cubic lattice turned about the impact axis by 15, 30 and 45 degrees, hcp, and
+# the relaxed glass. `make realisations` -> out/realisations.md.
+RSPACINGS ?= 0.4 0.3 0.2
+ARRANGEMENTS ?= rot15 rot30 rot45 hcp glass
+SET_rot15 := --set discretization.lattice_rotation_deg=15
+SET_rot30 := --set discretization.lattice_rotation_deg=30
+SET_rot45 := --set discretization.lattice_rotation_deg=45
+SET_hcp   := --set discretization.lattice=hcp
+SET_glass := --set discretization.lattice=glass
+
 SHELL := /bin/bash
 .SHELLFLAGS := -o pipefail -c
-.PHONY: all report runs tools
+.PHONY: all report runs tools realisations
 all: report
 
 tools:
@@ -51,6 +63,19 @@ out/v$(VSPACING)-%/metrics.json: $(SCENE) | tools
 	  out/v$(VSPACING)-$*/metrics.json
 
 runs: $(SPACING_RUNS) $(VARIANT_RUNS) $(QUARTER_RUNS)
+
+# One rule per spacing and arrangement (two stems): out/r<h>-<arrangement>/metrics.json.
+define realisation_rule
+out/r$(1)-$(2)/metrics.json: $$(SCENE) | tools
+	$$(MAKE) --no-print-directory -f $$(ROOT)/cases/common.mk SCENE=$$(SCENE) OUT=out/r$(1)-$(2) \
+	  SPACING="$(1) mm" THREADS=$$(THREADS) NOBUILD=1 EXTRA_SETS="$$(SET_$(2))" out/r$(1)-$(2)/metrics.json
+endef
+$(foreach h,$(RSPACINGS),$(foreach a,$(ARRANGEMENTS),$(eval $(call realisation_rule,$(h),$(a)))))
+REAL_RUNS := $(foreach h,$(RSPACINGS),out/s$(h)/metrics.json $(foreach a,$(ARRANGEMENTS),out/r$(h)-$(a)/metrics.json))
+
+realisations: $(REAL_RUNS)
+	python3 realisations.py --spacings "$(RSPACINGS)" --arrangements "cubic $(ARRANGEMENTS)" > out/realisations.md.tmp
+	mv out/realisations.md.tmp out/realisations.md && cat out/realisations.md
 
 report: runs
 	python3 report.py --out $(ROOT)/docs/accuracy-cost.md --plot $(ROOT)/docs/accuracy-cost.png \
