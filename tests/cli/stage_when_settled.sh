@@ -9,7 +9,9 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib/common.bash" "$@" # BIN, SRC, T, fail
 state() { h5dump -d /particles/x -d /particles/vz -d /particles/e -d /particles/sxz "$1" | tail -n +2; }
 count() { h5dump -H "$1" | grep -A3 'DATASET "x"' | grep -o 'DATASPACE  SIMPLE { ( [0-9]*' | awk '{print $NF}'; }
 SCENE=$SRC/tests/cli/data/small-impact.toml
-W=(--set 'run.end_time=3 us' --set 'body.plate.retire_when={every="0.25 us", tolerance=0.01, after="1 us"}')
+# (The hole settles at about 8.8 us; until the perforation call's seam fix a seam "hole" of
+# 1.1-1.4 mm at the plate's centre settled at 1.8 us, before the real hole had opened.)
+W=(--set 'run.end_time=10 us' --set 'body.plate.retire_when={every="0.25 us", tolerance=0.01, after="1 us"}')
 
 "$BIN/foamgen" "$SCENE" -o "$T/p.h5" -q >/dev/null 2>&1 || fail "foamgen"
 "$BIN/sphsolve" "$SCENE" "$T/p.h5" -o "$T/run" -q --threads 2 "${W[@]}" >"$T/out.txt" ||

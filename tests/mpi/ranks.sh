@@ -101,7 +101,7 @@ same_h5 "$T/t1/final.h5" "$T/t2/final.h5"
 
 # A stage by event (body.retire_when) samples the gathered state too: the same samples, the
 # same retirement, the same files.
-W=(--set 'run.end_time=3 us' --set 'body.plate.retire_when={every="0.25 us", tolerance=0.01, after="1 us"}')
+W=(--set 'run.end_time=10 us' --set 'body.plate.retire_when={every="0.25 us", tolerance=0.01, after="1 us"}')
 grep -v '^stop' "$T/s.toml" > "$T/w.toml"
 "$BIN/sphsolve" "$T/w.toml" "$T/ps.h5" -o "$T/w1" -q --threads 2 "${W[@]}" > "$T/w1.out"
 mpi 2 "$T/w.toml" "$T/ps.h5" -o "$T/w2" "${W[@]}" > "$T/w2.out"
