@@ -179,6 +179,22 @@ void homogenise(const Scene& scene, const BodySpec& b, const std::string& fkey, 
     R.alpha0 = std::nextafter(R.alpha0, R.alpha0 * R.density < rho0 ? 2 * R.alpha0 : 0.0);
 }
 
+// A homogenised foam (foam.model = "p-alpha"): the full lattice at the foam's mean density, the
+// requested one, or with the density factor of eq. 1 the count density of the pores that factor
+// cuts (`cut`: the resolved foam of the same keys, in memory or in slabs); its time goes to
+// R.seconds_foam.
+template <class Cut>
+void homogenised_foam(const Scene& scene, const BodySpec& b, const std::string& key, BodyResult& R,
+                      Cut&& cut) {
+  const std::string fkey = key + " foam";
+  const auto t0 = Clock::now();
+  const FoamParams fp = validate_foam(*b.foam, fkey);
+  const double rel = b.foam->relative_density ? *b.foam->relative_density
+                                              : cut(fp, generate_pores(fp, b.shape), fkey);
+  homogenise(scene, b, fkey, rel, R);
+  R.seconds_foam = since(t0);
+}
+
 // A mirror plane through a foam makes its pores mirror-symmetric: the modelled foam is not the
 // one eq. 3 draws, and a result compared with experiment must not rest on it.
 void mirrored_foam_warning(const Scene& scene, const BodySpec& b,
@@ -321,21 +337,10 @@ Generation generate(const Scene& scene, const GenerateOptions& opt) {
       for (std::size_t s = 0; s < R.lattice.size(); ++s)
         keep[bi][s] = modelled(scene.run, R.lattice.pos[s]);
     if (b.foam && b.foam->model == "p-alpha") {
-      // Homogenised: the full lattice at the foam's mean density, the requested one, or with
-      // the density factor of eq. 1 the count density of the pores that factor cuts (the
-      // resolved foam of the same keys).
-      const std::string fkey = key + " foam";
-      t0 = Clock::now();
-      const FoamParams fp = validate_foam(*b.foam, fkey);
-      double rel = 0;
-      if (b.foam->relative_density) {
-        rel = *b.foam->relative_density;
-      } else {
-        const PoreSet pores = generate_pores(fp, b.shape);
-        rel = cut_foam(R.lattice, pores, fp, fkey).density_count;
-      }
-      homogenise(scene, b, fkey, rel, R);
-      R.seconds_foam = since(t0);
+      homogenised_foam(scene, b, key, R,
+                       [&](const FoamParams& fp, const PoreSet& ps, const std::string& fkey) {
+                         return cut_foam(R.lattice, ps, fp, fkey).density_count;
+                       });
     } else if (b.foam) {
       std::string fkey = key + " foam";
       mirrored_foam_warning(scene, b, G.warnings);
@@ -500,18 +505,10 @@ Generation generate_streamed(const Scene& scene, const StreamSink& sink, const S
     volume_warning(b, R, G.warnings);
     base_kept[bi] = R.lattice_sites;
     if (b.foam && b.foam->model == "p-alpha") {
-      const std::string fkey = key + " foam";
-      t0 = Clock::now();
-      const FoamParams fp = validate_foam(*b.foam, fkey);
-      double rel = 0;
-      if (b.foam->relative_density) {
-        rel = *b.foam->relative_density;
-      } else {
-        const PoreSet ps = generate_pores(fp, b.shape);
-        rel = cut_foam_slabs(W, ps, fp, fkey, 0.005, comm).density_count;
-      }
-      homogenise(scene, b, fkey, rel, R);
-      R.seconds_foam = since(t0);
+      homogenised_foam(scene, b, key, R,
+                       [&](const FoamParams& fp, const PoreSet& ps, const std::string& fkey) {
+                         return cut_foam_slabs(W, ps, fp, fkey, 0.005, comm).density_count;
+                       });
     } else if (b.foam) {
       std::string fkey = key + " foam";
       mirrored_foam_warning(scene, b, G.warnings);
